@@ -1,0 +1,118 @@
+// The case file (case.toml) as typed structures, one per section of DESIGN.md.
+// This header is the contract between the case-file reader (formats/case_file.*) and the
+// stages (prep, run, post): the stages read these structs, never TOML.
+// All quantities are SI; angles in degrees; elevations in metres above the DEM datum;
+// paths are already resolved against the case file's folder.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace slidewave::formats {
+
+struct CaseSection {
+  std::string name;
+  std::string description;
+};
+
+struct TerrainSection {
+  std::filesystem::path dem;
+  std::optional<std::filesystem::path> failure_surface;  // elevations of the sliding surface
+  std::optional<std::filesystem::path> slide_thickness;  // or a thickness raster instead
+  std::array<double, 4> aoi{};                           // xmin, ymin, xmax, ymax in CRS units
+};
+
+struct ReservoirSection {
+  double level = 0.0;               // m a.s.l.
+  std::array<double, 2> seed{};     // a point in the lake (CRS units)
+};
+
+struct DamSection {
+  std::filesystem::path footprint;  // polygon, any OGR vector
+  double crest = 0.0;               // m a.s.l.
+};
+
+struct GeometrySection {
+  std::filesystem::path geo;        // gmsh .geo (lab cases, instead of [terrain])
+  int dimension = 2;                // 2 or 3
+};
+
+struct MeshSection {
+  double size = 0.0;                       // default element size (m)
+  std::map<std::string, double> part_size; // landslide, water, terrain, ... (m)
+  double growth = 1.3;                     // size ratio between neighbouring elements
+};
+
+enum class MaterialModel { newtonian, bingham, frictional_viscoplastic };
+
+struct MaterialSection {
+  std::string name;
+  MaterialModel model = MaterialModel::newtonian;
+  double density = 1000.0;                      // kg/m3
+  double viscosity = 1.0e-3;                    // Pa s (plastic viscosity for yield materials)
+  double bulk_modulus = 2.1e9;                  // Pa
+  double yield_stress = 0.0;                    // Pa (bingham)
+  double cohesion = 0.0;                        // Pa (frictional_viscoplastic)
+  double friction_angle = 0.0;                  // deg (frictional_viscoplastic)
+  std::optional<double> basal_friction_angle;   // deg, on `basal` (or any rigid) boundary
+  double regularization = 1000.0;               // Papanastasiou m (s)
+};
+
+struct PartSection {
+  std::string group;                            // physical group name in mesh.msh
+  std::string material;                         // key of CaseConfig::materials
+  std::array<double, 3> initial_velocity{};     // m/s (z ignored in 2D)
+};
+
+struct SolverSection {
+  double end_time = 1.0;            // s
+  double dt = 1.0e-3;               // s, initial and maximum step
+  double dt_min = 1.0e-6;           // s, below this a cut-back gives up
+  double cfl = 0.5;                 // node displacement per step / local mesh size
+  double alpha = 1.3;               // alpha-shape parameter (times the mean element size)
+  double velocity_tolerance = 1.0e-4;
+  double pressure_tolerance = 1.0e-4;
+  int max_iterations = 10;
+  int threads = 0;                  // 0: all cores
+  std::array<double, 3> gravity{0.0, 0.0, -9.81};  // 2D cases use (0, -9.81)
+};
+
+struct OutputSection {
+  double snapshot_interval = 0.1;   // s
+  double raster_resolution = 0.0;   // m; 0: the DEM's cell size
+  double wet_threshold = 0.01;      // m
+};
+
+struct ProbeSection {
+  std::string name;
+  double x = 0.0, y = 0.0;
+  std::optional<double> z;          // absent: a surface gauge at (x, y)
+};
+
+struct SectionLine {
+  std::string name;
+  std::vector<std::array<double, 2>> line;  // at least two points (CRS units)
+};
+
+struct CaseConfig {
+  std::filesystem::path case_file;  // absolute path of case.toml
+  std::filesystem::path case_dir;   // its folder: build/, run/, out/ live here
+  CaseSection info;
+  std::optional<TerrainSection> terrain;
+  std::optional<ReservoirSection> reservoir;
+  std::optional<DamSection> dam;
+  std::optional<GeometrySection> geometry;
+  MeshSection mesh;
+  std::map<std::string, MaterialSection> materials;
+  std::vector<PartSection> parts;
+  SolverSection solver;
+  OutputSection output;
+  std::vector<ProbeSection> probes;
+  std::vector<SectionLine> sections;
+};
+
+}  // namespace slidewave::formats

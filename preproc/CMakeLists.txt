@@ -1,0 +1,1 @@
+# preproc: see DESIGN.md

@@ -14,7 +14,11 @@ add_library(slidewave_warnings INTERFACE)
 target_compile_options(slidewave_warnings INTERFACE -Wall -Wextra $<$<BOOL:${SLIDEWAVE_WERROR}>:-Werror>)
 
 # System dependencies (Debian 12 packages, installed by scripts/setup).
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(SlidewaveLibrary)
+
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)

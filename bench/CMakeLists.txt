@@ -1,1 +1,2 @@
-# bench: see DESIGN.md
+# Benchmarks (Google Benchmark): one folder per area, each with its CMakeLists.txt.
+slidewave_add_subdirectories()

@@ -1,1 +1,1 @@
-# cli: see DESIGN.md
+# The slidewave executable (built once cli/ has sources).

@@ -1,1 +1,4 @@
-# solver: see DESIGN.md
+# The PFEM engine (templated on dimension). Links no GDAL: typed structs in, HDF5 out.
+slidewave_library(slidewave_solver
+  PUBLIC Eigen3::Eigen CGAL::CGAL TBB::tbb OpenMP::OpenMP_CXX slidewave_suitesparse
+         hdf5::hdf5 fmt::fmt spdlog::spdlog)

@@ -1,0 +1,2 @@
+# Small end-to-end cases, one folder each.
+slidewave_add_subdirectories()

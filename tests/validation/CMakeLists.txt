@@ -1,0 +1,2 @@
+# Coarse validations against data/, one folder each.
+slidewave_add_subdirectories()

@@ -1,0 +1,42 @@
+#include "preproc/gmsh_session.hpp"
+
+#include "preproc/atomic_output.hpp"
+
+namespace slidewave::preproc {
+
+GmshSession::GmshSession() {
+  gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::option::setNumber("General.Verbosity", 2);
+  gmsh::logger::start();
+  // One thread: gmsh's meshers are deterministic only when serial.
+  gmsh::option::setNumber("General.NumThreads", 1);
+  gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
+  gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
+  gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
+}
+
+GmshSession::~GmshSession() {
+  gmsh::logger::stop();
+  gmsh::finalize();
+}
+
+std::vector<std::string> GmshSession::errors() const {
+  std::vector<std::string> log;
+  gmsh::logger::get(log);
+  std::vector<std::string> errors;
+  for (const auto& line : log)
+    if (line.rfind("Error", 0) == 0) errors.push_back(line);
+  return errors;
+}
+
+void GmshSession::write_msh_atomically(const std::string& final_path) const {
+  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::option::setNumber("Mesh.Binary", 0);
+  gmsh::option::setNumber("Mesh.SaveAll", 0);
+  gmsh::option::setNumber("Mesh.SaveParametric", 0);
+  gmsh::write(partial_path(final_path).string());
+  commit_partial(final_path);
+}
+
+}  // namespace slidewave::preproc

@@ -1,0 +1,57 @@
+#include "preproc/prep.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "preproc/atomic_output.hpp"
+#include "preproc/lab_mesh.hpp"
+#include "preproc/prep_report.hpp"
+
+namespace slidewave::preproc {
+
+std::filesystem::path build_dir(const formats::CaseConfig& config) { return config.case_dir / "build"; }
+
+std::vector<formats::Diagnostic> check_prep_inputs(const formats::CaseConfig& config) {
+  std::vector<formats::Diagnostic> problems;
+  if (config.geometry) {
+    if (!std::filesystem::is_regular_file(config.geometry->geo))
+      problems.push_back({config.geometry->geo, 0, "geometry.geo", "file not found"});
+    if (config.geometry->dimension != 2 && config.geometry->dimension != 3)
+      problems.push_back({config.case_file, 0, "geometry.dimension",
+                          fmt::format("must be 2 or 3 (got {})", config.geometry->dimension)});
+    return problems;
+  }
+  if (!config.terrain) {
+    problems.push_back({config.case_file, 0, "terrain",
+                        "prep needs either [terrain] (DEM and failure surface) or [geometry] (a .geo file)"});
+    return problems;
+  }
+  // Real-terrain prep (DEM, failure surface, dam) lands in the next step.
+  problems.push_back({config.case_file, 0, "terrain", "real-terrain prep is not available in this build yet"});
+  return problems;
+}
+
+PrepOutcome run_prep(const formats::CaseConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  if (auto problems = check_prep_inputs(config); !problems.empty()) throw formats::InputError(std::move(problems));
+
+  const auto out_dir = build_dir(config);
+  std::filesystem::create_directories(out_dir);
+  PrepOutcome outcome{out_dir / "mesh.msh", out_dir / "prep_report.json", {}};
+
+  nlohmann::ordered_json report;
+  if (config.geometry) {
+    const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh);
+    report = lab_report_json(config, stats);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["time_seconds"] = std::round(seconds * 100.0) / 100.0;
+  write_text_atomically(outcome.report, report.dump(2) + "\n");
+  outcome.summary = report_summary(report);
+  return outcome;
+}
+
+}  // namespace slidewave::preproc

@@ -95,7 +95,9 @@ struct ProbeSection {
 
 struct SectionLine {
   std::string name;
-  std::vector<std::array<double, 2>> line;  // at least two points (CRS units)
+  std::vector<std::array<double, 2>> line;  // at least two points (CRS units); empty if `file`
+  std::optional<std::filesystem::path> file;  // or a line feature of an OGR vector file
+  std::string layer;                          // layer of `file` ("" : its first layer)
 };
 
 struct CaseConfig {

@@ -18,10 +18,11 @@ struct Diagnostic {
 
   // "case.toml:12: materials.slide.density: must be > 0 (got -5)"
   std::string to_string() const {
+    // Appends rather than `":" + std::string`: GCC 12 warns falsely (-Wrestrict) on the latter.
     std::string s = file.string();
-    if (line > 0) s += ":" + std::to_string(line);
-    if (!key.empty()) s += ": " + key;
-    return s + ": " + message;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    if (!key.empty()) s.append(": ").append(key);
+    return s.append(": ").append(message);
   }
 };
 
@@ -36,7 +37,10 @@ class InputError : public std::runtime_error {
  private:
   static std::string join(const std::vector<Diagnostic>& diagnostics) {
     std::string s;
-    for (const auto& d : diagnostics) s += (s.empty() ? "" : "\n") + d.to_string();
+    for (const auto& d : diagnostics) {
+      if (!s.empty()) s.push_back('\n');
+      s.append(d.to_string());
+    }
     return s;
   }
   std::vector<Diagnostic> diagnostics_;

@@ -37,6 +37,10 @@ struct Nodes {
   std::vector<std::uint8_t> free_surface; // 1 on the free surface (set by the remesher)
   std::vector<std::uint8_t> isolated;     // 1 when no element holds the node: flies ballistically
   std::vector<double> h;            // local mesh size (m): target spacing around the node
+  // Time-integration history of the two-step scheme (solver/time). The remesher gives
+  // inserted nodes values interpolated like v and p; removed nodes drop theirs.
+  std::vector<Vec<Dim>> a;          // acceleration at the end of the last step (m/s2)
+  std::vector<double> p_rate;       // dp/dt at the end of the last step (Pa/s)
 
   std::size_t size() const { return x.size(); }
 };

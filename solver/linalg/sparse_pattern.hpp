@@ -1,0 +1,70 @@
+// Sparsity pattern and deterministic assembly of nodal finite-element matrices.
+//
+// The PFEM mesh changes every step, but within a step the momentum matrix K and the
+// pressure matrix H are reassembled every nonlinear iteration on the same connectivity.
+// The pattern (and the position of every element entry in the matrix values) is
+// therefore built once per mesh, and each assembly only writes numbers:
+//   1. element matrices are computed in parallel (OpenMP) into per-element storage
+//      (upper triangle only: K and H are symmetric);
+//   2. they are scattered into the matrix in element order, by one thread, so that the
+//      floating-point sums, and hence the results, do not depend on thread scheduling.
+// Matrices are row-major and store both triangles: Eigen's CG then runs its sparse
+// matrix-vector products on all threads, and CHOLMOD reads the same arrays.
+#pragma once
+
+#include <Eigen/Sparse>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace slidewave::solver::linalg {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+using Vector = Eigen::VectorXd;
+
+// Number of entries of the upper triangle (diagonal included) of an n x n matrix.
+constexpr int upper_size(int n) { return n * (n + 1) / 2; }
+// Index of (i, j), i <= j, in the packed upper triangle (row by row).
+constexpr int upper_index(int n, int i, int j) { return i * n - i * (i - 1) / 2 + (j - i); }
+
+// Pattern of a matrix with `block` unknowns per active node; element e couples the
+// active nodes element_nodes[e] (indices into the active numbering, 0..n_active-1).
+template <int NodesPerElement>
+class AssemblyPattern {
+ public:
+  static constexpr int nodes_per_element = NodesPerElement;
+
+  void build(int n_active_nodes, int block,
+             const std::vector<std::array<std::int32_t, NodesPerElement>>& element_nodes);
+
+  int block() const { return block_; }
+  int rows() const { return n_nodes_ * block_; }
+  int element_count() const { return static_cast<int>(element_nodes_.size()); }
+  int element_matrix_size() const { return NodesPerElement * block_; }
+  int element_upper_size() const { return upper_size(element_matrix_size()); }
+
+  // A matrix with this pattern and zero values.
+  SparseMatrix make_matrix() const;
+
+  // values: element_count() x element_upper_size() packed upper triangles, in element order.
+  // Overwrites the values of `matrix` (which must come from make_matrix()).
+  void scatter(const std::vector<double>& element_values, SparseMatrix& matrix) const;
+
+  // Position in matrix.valuePtr() of the entry (row of node a, component i; column of
+  // node b, component j), for nodes a, b adjacent in the pattern.
+  int position(int node_a, int i, int node_b, int j) const;
+
+ private:
+  int n_nodes_ = 0;
+  int block_ = 1;
+  std::vector<std::array<std::int32_t, NodesPerElement>> element_nodes_;
+  std::vector<int> row_start_;       // CSR of the block rows: start of node a's first row
+  std::vector<int> row_length_;      // entries per row of node a (same for its `block` rows)
+  std::vector<std::int32_t> columns_;          // all column indices, row by row
+  // For element e and local pair (a, b): offset of node b's first column within the rows
+  // of node a (the same for all components, since a node's rows share one pattern).
+  std::vector<std::int32_t> element_offsets_;  // element_count x NodesPerElement^2
+};
+
+}  // namespace slidewave::solver::linalg

@@ -1,0 +1,25 @@
+// Inline part of material.hpp (templates).
+#pragma once
+
+#include <array>
+
+namespace slidewave::solver {
+
+template <std::size_t N>
+int element_material(const MaterialTable& /*table*/, const std::array<int, N>& node_materials) {
+  int best = -1;
+  int best_count = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const int candidate = node_materials[i];
+    if (candidate < 0) continue;
+    int count = 0;
+    for (std::size_t j = 0; j < N; ++j) count += node_materials[j] == candidate ? 1 : 0;
+    if (best < 0 || count > best_count || (count == best_count && candidate < best)) {
+      best = candidate;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+}  // namespace slidewave::solver

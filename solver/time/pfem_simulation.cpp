@@ -1,0 +1,217 @@
+#include "solver/time/pfem_simulation.hpp"
+
+#include "solver/fem/element_geometry.hpp"
+#include "solver/fem/mesh_topology.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace slidewave::solver {
+
+template <int Dim>
+void ensure_node_fields(Nodes<Dim>& nodes) {
+  const std::size_t n = nodes.x.size();
+  nodes.v.resize(n, Vec<Dim>{});
+  nodes.v_old.resize(n, Vec<Dim>{});
+  nodes.x_old.resize(n, Vec<Dim>{});
+  nodes.normal.resize(n, Vec<Dim>{});
+  nodes.a.resize(n, Vec<Dim>{});
+  nodes.p.resize(n, 0.0);
+  nodes.p_old.resize(n, 0.0);
+  nodes.p_rate.resize(n, 0.0);
+  nodes.kind.resize(n, NodeKind::fluid);
+  nodes.group.resize(n, BoundaryGroup::none);
+  nodes.material.resize(n, 0);
+  nodes.free_surface.resize(n, 0);
+  nodes.isolated.resize(n, 0);
+  nodes.h.resize(n, 0.0);
+}
+
+template <int Dim>
+PfemSimulation<Dim>::PfemSimulation(ParticleMesh<Dim> mesh, MaterialTable materials, SchemeSettings<Dim> scheme,
+                                    TimeSettings time, Remesher remesher)
+    : mesh_(std::move(mesh)), scheme_(std::move(materials), scheme), settings_(time), remesher_(std::move(remesher)) {
+  if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
+  dt_ = settings_.dt;
+  ensure_node_fields(mesh_.nodes);
+  if (!remesher_) prepare_mesh();
+}
+
+// Node sizes h (where the mesh gives none: the mean size of the node's elements),
+// boundary faces if missing, and the scheme's numbering and patterns.
+template <int Dim>
+void PfemSimulation<Dim>::prepare_mesh() {
+  ensure_node_fields(mesh_.nodes);
+  auto& nodes = mesh_.nodes;
+  if (mesh_.boundary.size() == 0 || mesh_.boundary.free_surface.size() != mesh_.boundary.size())
+    fem::update_boundary_faces(mesh_);
+  std::vector<double> size_sum(nodes.size(), 0.0);
+  std::vector<int> count(nodes.size(), 0);
+  for (const auto& element : mesh_.elements.nodes) {
+    std::array<Vec<Dim>, Dim + 1> x;
+    for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(element[a])];
+    fem::SimplexGeometry<Dim> g;
+    if (!fem::compute_geometry<Dim>(x, g)) continue;
+    for (auto node : element) {
+      size_sum[static_cast<std::size_t>(node)] += g.size;
+      ++count[static_cast<std::size_t>(node)];
+    }
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (!(nodes.h[i] > 0.0) && count[i] > 0) nodes.h[i] = size_sum[i] / count[i];
+  scheme_.set_mesh(mesh_);
+}
+
+template <int Dim>
+double PfemSimulation<Dim>::limited_dt() const {
+  // Displacement over dt estimated from the velocity and acceleration at the step start.
+  const auto& nodes = mesh_.nodes;
+  double dt = std::min(dt_, settings_.dt);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes.kind[i] != NodeKind::fluid || !(nodes.h[i] > 0.0)) continue;
+    double speed = 0.0, acceleration = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      speed += nodes.v[i][d] * nodes.v[i][d];
+      acceleration += nodes.a[i][d] * nodes.a[i][d];
+    }
+    const double reach = std::sqrt(speed) + std::sqrt(acceleration) * dt;
+    if (reach > 0.0) dt = std::min(dt, settings_.cfl * nodes.h[i] / reach);
+  }
+  return std::max(dt, std::min(settings_.dt_min, settings_.dt));
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::save_step_start() {
+  auto& nodes = mesh_.nodes;
+  nodes.x_old = nodes.x;
+  nodes.v_old = nodes.v;
+  nodes.p_old = nodes.p;
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::restore_step_start() {
+  auto& nodes = mesh_.nodes;
+  nodes.x = nodes.x_old;
+  nodes.v = nodes.v_old;
+  nodes.p = nodes.p_old;
+}
+
+template <int Dim>
+std::vector<double> PfemSimulation<Dim>::volume_per_material() const {
+  std::vector<double> volume(std::max<std::size_t>(scheme_.materials().materials.size(), 1), 0.0);
+  const auto& nodes = mesh_.nodes;
+  for (std::size_t e = 0; e < mesh_.elements.size(); ++e) {
+    std::array<Vec<Dim>, Dim + 1> x;
+    for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(mesh_.elements.nodes[e][a])];
+    const auto material = static_cast<std::size_t>(std::max(mesh_.elements.material[e], 0));
+    volume[std::min(material, volume.size() - 1)] += std::abs(fem::signed_volume<Dim>(x));
+  }
+  return volume;
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::fill_report(StepReport& report) const {
+  const auto& nodes = mesh_.nodes;
+  const auto& mass = scheme_.nodal_mass();
+  const auto& gravity = scheme_.settings().gravity;
+  report.node_count = nodes.size();
+  report.element_count = mesh_.elements.size();
+  report.volume_per_material = volume_per_material();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes.kind[i] != NodeKind::fluid) continue;
+    double speed2 = 0.0, height = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      speed2 += nodes.v[i][d] * nodes.v[i][d];
+      height -= gravity[d] * nodes.x[i][d];
+    }
+    const double m = i < mass.size() ? mass[i] : 0.0;
+    report.kinetic_energy += 0.5 * m * speed2;
+    report.potential_energy += m * height;
+    report.max_speed = std::max(report.max_speed, std::sqrt(speed2));
+  }
+}
+
+template <int Dim>
+StepReport PfemSimulation<Dim>::step() {
+  StepReport report;
+  if (remesher_) {
+    const auto start = std::chrono::steady_clock::now();
+    remesher_(mesh_);
+    prepare_mesh();
+    report.remesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  save_step_start();
+  double dt = limited_dt();
+  for (;;) {
+    const auto stats = scheme_.solve_step(mesh_, dt);
+    if (stats.finite && stats.converged && !stats.inverted_element) {
+      report.scheme = stats;
+      break;
+    }
+    restore_step_start();
+    if (dt * 0.5 < settings_.dt_min) {
+      // Where: the fluid node with the largest speed (or the first non-finite one).
+      std::vector<double> where(Dim, 0.0);
+      double worst = -1.0;
+      for (std::size_t i = 0; i < mesh_.nodes.size(); ++i) {
+        if (mesh_.nodes.kind[i] != NodeKind::fluid) continue;
+        double s = 0.0;
+        for (int d = 0; d < Dim; ++d) s += mesh_.nodes.v[i][d] * mesh_.nodes.v[i][d];
+        if (!std::isfinite(s)) s = 1.0e300;
+        if (s > worst) {
+          worst = s;
+          for (int d = 0; d < Dim; ++d) where[d] = mesh_.nodes.x[i][d];
+        }
+      }
+      const std::string reason = !stats.finite ? "non-finite values"
+                                 : stats.inverted_element ? "inverted elements"
+                                                          : fmt::format("no convergence in {} iterations (e_v {:.3g}, e_p {:.3g})",
+                                                                        stats.iterations, stats.velocity_error, stats.pressure_error);
+      throw DivergenceError(fmt::format("step diverged at t = {:.6g} s: {} with dt = {:.3g} s, already at dt_min = {:.3g} s; "
+                                        "fastest node at ({})",
+                                        time_, reason, dt, settings_.dt_min, fmt::join(where, ", ")),
+                            time_, where);
+    }
+    dt *= 0.5;
+    ++report.cutbacks;
+  }
+  time_ += dt;
+  ++step_;
+  dt_ = std::min(settings_.dt, dt * (report.cutbacks > 0 ? 1.0 : settings_.dt_growth));
+  report.step = step_;
+  report.time = time_;
+  report.dt = dt;
+  fill_report(report);
+  return report;
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::run(const StepCallback& callback) {
+  const double end = settings_.end_time;
+  while (time_ < end * (1.0 - 1.0e-12)) {
+    // Land exactly on end_time rather than overshooting by a fraction of a step.
+    const double remaining = end - time_;
+    const double saved = settings_.dt;
+    if (remaining < settings_.dt) settings_.dt = remaining;
+    StepReport report;
+    try {
+      report = step();
+    } catch (...) {
+      settings_.dt = saved;
+      throw;
+    }
+    settings_.dt = saved;
+    if (callback && !callback(report, mesh_)) break;
+  }
+}
+
+template void ensure_node_fields<2>(Nodes<2>&);
+template void ensure_node_fields<3>(Nodes<3>&);
+template class PfemSimulation<2>;
+template class PfemSimulation<3>;
+
+}  // namespace slidewave::solver

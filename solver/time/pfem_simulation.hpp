@@ -1,0 +1,102 @@
+// The PFEM time loop: remesh, solve one step of the two-step scheme, control dt.
+//
+// Time step control: the step is the user's dt, reduced when needed so that no node
+// moves more than `cfl` times its local mesh size in one step (a node that crosses its
+// elements tangles the mesh before the next remesh). A step that does not converge,
+// produces NaN or inverts an element is undone and retried with dt/2; after a success dt
+// grows back by `dt_growth` per step. Below dt_min the run stops with DivergenceError,
+// naming the time and the place.
+#pragma once
+
+#include "solver/materials/material.hpp"
+#include "solver/mesh/particle_mesh.hpp"
+#include "solver/time/two_step_scheme.hpp"
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace slidewave::solver {
+
+struct TimeSettings {
+  double end_time = 1.0;    // s
+  double dt = 1.0e-3;       // s, the step when nothing limits it
+  double dt_min = 1.0e-6;   // s
+  double cfl = 0.5;         // max node displacement per step / local mesh size
+  double dt_growth = 1.25;  // recovery factor after a cut-back
+  int threads = 0;          // OpenMP threads; 0: leave the runtime's default
+};
+
+struct StepReport {
+  long step = 0;            // 1 for the first step
+  double time = 0.0;        // at the end of the step
+  double dt = 0.0;
+  int cutbacks = 0;         // retries this step needed
+  StepStatistics scheme;    // iterations, residuals, timings of the accepted attempt
+  double remesh_seconds = 0.0;
+  std::size_t node_count = 0, element_count = 0;
+  std::vector<double> volume_per_material;  // m3 (m2 in 2D), by element material
+  double kinetic_energy = 0.0;              // J (J/m in 2D)
+  double potential_energy = 0.0;            // J, relative to the origin of the frame
+  double max_speed = 0.0;                   // m/s over fluid nodes
+};
+
+// A run that cannot continue (dt below dt_min, NaN): what(), time and where.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(const std::string& message, double time, std::vector<double> where)
+      : std::runtime_error(message), time_(time), where_(std::move(where)) {}
+  double time() const { return time_; }
+  const std::vector<double>& where() const { return where_; }
+
+ private:
+  double time_;
+  std::vector<double> where_;
+};
+
+template <int Dim>
+class PfemSimulation {
+ public:
+  // Rebuilds connectivity, boundary and free surface of the mesh (remesh/ helper).
+  using Remesher = std::function<void(ParticleMesh<Dim>&)>;
+  // Called after every accepted step; return false to stop the run.
+  using StepCallback = std::function<bool(const StepReport&, const ParticleMesh<Dim>&)>;
+
+  PfemSimulation(ParticleMesh<Dim> mesh, MaterialTable materials, SchemeSettings<Dim> scheme,
+                 TimeSettings time, Remesher remesher = {});
+
+  // Steps until end_time (or the callback says stop). Throws DivergenceError.
+  void run(const StepCallback& callback = {});
+  // One accepted step (with its cut-backs). Throws DivergenceError.
+  StepReport step();
+
+  ParticleMesh<Dim>& mesh() { return mesh_; }
+  const ParticleMesh<Dim>& mesh() const { return mesh_; }
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  const TwoStepScheme<Dim>& scheme() const { return scheme_; }
+  // Volume (area in 2D) of the elements of each material.
+  std::vector<double> volume_per_material() const;
+
+ private:
+  void prepare_mesh();
+  double limited_dt() const;
+  void save_step_start();
+  void restore_step_start();
+  void fill_report(StepReport& report) const;
+
+  ParticleMesh<Dim> mesh_;
+  TwoStepScheme<Dim> scheme_;
+  TimeSettings settings_;
+  Remesher remesher_;
+  double time_ = 0.0;
+  long step_ = 0;
+  double dt_ = 0.0;  // current step size (after cut-backs and recovery)
+};
+
+// Sizes every per-node array of the mesh to the node count (zero-filled where new).
+template <int Dim>
+void ensure_node_fields(Nodes<Dim>& nodes);
+
+}  // namespace slidewave::solver

@@ -1,0 +1,479 @@
+#include "solver/time/two_step_scheme.hpp"
+
+#include "solver/fem/element_geometry.hpp"
+#include "solver/fem/fluid_element.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace slidewave::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// How a node's velocity is constrained (see the header: projection P).
+enum class Constraint : std::uint8_t { free, fixed, normal };
+
+}  // namespace
+
+template <int Dim>
+struct TwoStepScheme<Dim>::Workspace {
+  static constexpr int npe = Dim + 1;
+  static constexpr int m = npe * Dim;
+
+  std::vector<std::int32_t> active_index;            // node -> active number, -1 if in no element
+  std::vector<std::int32_t> active_nodes;            // active number -> node
+  std::vector<std::array<std::int32_t, npe>> local;  // elements in active numbering
+  std::vector<std::uint8_t> on_basal;                // element touches a `basal` rigid node
+  std::vector<Constraint> constraint;                // per node
+  linalg::AssemblyPattern<npe> momentum_pattern, pressure_pattern;
+  linalg::SparseMatrix K, H;
+  std::unique_ptr<linalg::LinearSolver> momentum_solver, pressure_solver;
+  bool momentum_analyzed = false, pressure_analyzed = false;
+
+  std::vector<double> element_K, element_R, element_mass, element_H, element_F;
+  std::vector<double> element_tau, element_volume;
+  std::vector<fem::Tensor<Dim>> element_L;
+  linalg::Vector R, dv, F, p;
+  std::vector<std::uint8_t> element_ok;
+};
+
+template <int Dim>
+TwoStepScheme<Dim>::TwoStepScheme(MaterialTable materials, SchemeSettings<Dim> settings)
+    : materials_(std::move(materials)), settings_(settings), work_(std::make_unique<Workspace>()) {}
+
+template <int Dim>
+TwoStepScheme<Dim>::~TwoStepScheme() = default;
+
+template <int Dim>
+void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
+  auto& w = *work_;
+  auto& nodes = mesh.nodes;
+  const std::size_t n = nodes.size();
+  const std::size_t ne = mesh.elements.size();
+
+  w.active_index.assign(n, -1);
+  w.active_nodes.clear();
+  for (const auto& element : mesh.elements.nodes)
+    for (auto node : element) w.active_index[static_cast<std::size_t>(node)] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (w.active_index[i] == 0) {
+      w.active_index[i] = static_cast<std::int32_t>(w.active_nodes.size());
+      w.active_nodes.push_back(static_cast<std::int32_t>(i));
+    }
+  w.local.resize(ne);
+  w.on_basal.assign(ne, 0);
+  mesh.elements.material.resize(ne);
+  for (std::size_t e = 0; e < ne; ++e) {
+    std::array<int, Dim + 1> node_materials;
+    for (int a = 0; a < Dim + 1; ++a) {
+      const auto node = static_cast<std::size_t>(mesh.elements.nodes[e][a]);
+      w.local[e][a] = w.active_index[node];
+      node_materials[a] = nodes.kind[node] == NodeKind::fluid ? nodes.material[node] : -1;
+      if (nodes.kind[node] != NodeKind::fluid && nodes.group[node] == BoundaryGroup::basal) w.on_basal[e] = 1;
+    }
+    int material = element_material(materials_, node_materials);
+    mesh.elements.material[e] = material < 0 ? 0 : material;
+  }
+  w.constraint.assign(n, Constraint::free);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (nodes.kind[i] == NodeKind::rigid_noslip) w.constraint[i] = Constraint::fixed;
+    if (nodes.kind[i] == NodeKind::rigid_slip) w.constraint[i] = Constraint::normal;
+  }
+
+  const int n_active = static_cast<int>(w.active_nodes.size());
+  w.momentum_pattern.build(n_active, Dim, w.local);
+  w.pressure_pattern.build(n_active, 1, w.local);
+  w.K = w.momentum_pattern.make_matrix();
+  w.H = w.pressure_pattern.make_matrix();
+  if (!w.momentum_solver) w.momentum_solver = linalg::make_linear_solver(settings_.momentum_solver);
+  if (!w.pressure_solver) w.pressure_solver = linalg::make_linear_solver(settings_.pressure_solver);
+  w.momentum_analyzed = w.pressure_analyzed = false;
+
+  w.element_K.assign(ne * linalg::upper_size(Workspace::m), 0.0);
+  w.element_R.assign(ne * Workspace::m, 0.0);
+  w.element_mass.assign(ne, 0.0);
+  w.element_H.assign(ne * linalg::upper_size(Workspace::npe), 0.0);
+  w.element_F.assign(ne * Workspace::npe, 0.0);
+  w.element_tau.assign(ne, 0.0);
+  w.element_volume.assign(ne, 0.0);
+  w.element_L.assign(ne, fem::Tensor<Dim>{});
+  w.element_ok.assign(ne, 1);
+  element_viscosity_.assign(ne, 0.0);
+  nodal_mass_.assign(n, 0.0);
+}
+
+// Projection of a node's velocity space: P = I (free), 0 (fixed), I - n n^T (normal).
+template <int Dim>
+static fem::Tensor<Dim> projector(Constraint c, const Vec<Dim>& normal) {
+  fem::Tensor<Dim> P{};
+  for (int i = 0; i < Dim; ++i)
+    for (int j = 0; j < Dim; ++j) {
+      if (c == Constraint::free) P[i][j] = i == j ? 1.0 : 0.0;
+      else if (c == Constraint::normal) P[i][j] = (i == j ? 1.0 : 0.0) - normal[i] * normal[j];
+      else P[i][j] = 0.0;
+    }
+  return P;
+}
+
+template <int Dim>
+bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double dt) {
+  auto& w = *work_;
+  const auto& nodes = mesh.nodes;
+  constexpr int npe = Workspace::npe;
+  constexpr int m = Workspace::m;
+  constexpr int packed = linalg::upper_size(m);
+  const int ne = static_cast<int>(mesh.elements.size());
+  const double theta = settings_.theta;
+  bool all_ok = true;
+
+#pragma omp parallel for schedule(static) reduction(&& : all_ok)
+  for (int e = 0; e < ne; ++e) {
+    const auto& element = mesh.elements.nodes[e];
+    std::array<Vec<Dim>, npe> x, v;
+    std::array<double, npe> p;
+    for (int a = 0; a < npe; ++a) {
+      const auto node = static_cast<std::size_t>(element[a]);
+      x[a] = nodes.x[node];
+      v[a] = nodes.v[node];
+      p[a] = nodes.p[node];
+    }
+    fem::SimplexGeometry<Dim> g;
+    double* Ke = w.element_K.data() + static_cast<std::size_t>(e) * packed;
+    double* Re = w.element_R.data() + static_cast<std::size_t>(e) * m;
+    if (!fem::compute_geometry<Dim>(x, g)) {
+      w.element_ok[e] = 0;
+      all_ok = false;
+      std::fill(Ke, Ke + packed, 0.0);
+      std::fill(Re, Re + m, 0.0);
+      w.element_mass[e] = 0.0;
+      continue;
+    }
+    w.element_ok[e] = 1;
+    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
+    const auto L = fem::velocity_gradient<Dim>(g, v);
+    double p_mean = 0.0;
+    for (double value : p) p_mean += value / npe;
+    ViscosityContext context;
+    context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
+    context.pressure = p_mean;
+    context.on_basal_boundary = w.on_basal[e] != 0;
+    const double mu = apparent_viscosity(material, context);
+    element_viscosity_[e] = mu;
+    const double bulk_tangent =
+        std::min(material.bulk_modulus * theta * dt,
+                 settings_.bulk_tangent_factor * material.density * g.size * g.size / (theta * dt));
+    fem::momentum_element<Dim>(g, L, p_mean, mu, bulk_tangent, Ke, Re);
+    w.element_mass[e] = material.density * g.volume / npe;
+
+    // Constrained nodes: K_ab <- P_a K_ab P_b, R_a <- P_a R_a.
+    bool any_constrained = false;
+    for (int a = 0; a < npe; ++a)
+      any_constrained = any_constrained || w.constraint[static_cast<std::size_t>(element[a])] != Constraint::free;
+    if (any_constrained) {
+      std::array<fem::Tensor<Dim>, npe> P;
+      for (int a = 0; a < npe; ++a) {
+        const auto node = static_cast<std::size_t>(element[a]);
+        P[a] = projector<Dim>(w.constraint[node], nodes.normal[node]);
+      }
+      double full[m][m];
+      for (int r = 0; r < m; ++r)
+        for (int c = r; c < m; ++c) full[r][c] = full[c][r] = Ke[linalg::upper_index(m, r, c)];
+      double projected[m][m];
+      for (int a = 0; a < npe; ++a)
+        for (int b = 0; b < npe; ++b)
+          for (int i = 0; i < Dim; ++i)
+            for (int j = 0; j < Dim; ++j) {
+              double sum = 0.0;
+              for (int k = 0; k < Dim; ++k)
+                for (int l = 0; l < Dim; ++l) sum += P[a][i][k] * full[a * Dim + k][b * Dim + l] * P[b][l][j];
+              projected[a * Dim + i][b * Dim + j] = sum;
+            }
+      for (int r = 0; r < m; ++r)
+        for (int c = r; c < m; ++c) Ke[linalg::upper_index(m, r, c)] = projected[r][c];
+      for (int a = 0; a < npe; ++a) {
+        Vec<Dim> ra;
+        for (int i = 0; i < Dim; ++i) {
+          ra[i] = 0.0;
+          for (int k = 0; k < Dim; ++k) ra[i] += P[a][i][k] * Re[a * Dim + k];
+        }
+        for (int i = 0; i < Dim; ++i) Re[a * Dim + i] = ra[i];
+      }
+    }
+  }
+
+  // Deterministic scatter (element order), then the nodal lumped-mass terms.
+  w.momentum_pattern.scatter(w.element_K, w.K);
+  const int n_active = static_cast<int>(w.active_nodes.size());
+  w.R.setZero(n_active * Dim);
+  std::fill(nodal_mass_.begin(), nodal_mass_.end(), 0.0);
+  for (int e = 0; e < ne; ++e) {
+    for (int a = 0; a < npe; ++a) {
+      const int row = w.local[e][a];
+      for (int i = 0; i < Dim; ++i) w.R[row * Dim + i] += w.element_R[static_cast<std::size_t>(e) * m + a * Dim + i];
+      nodal_mass_[static_cast<std::size_t>(mesh.elements.nodes[e][a])] += w.element_mass[e];
+    }
+  }
+  double* values = w.K.valuePtr();
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n_active; ++k) {
+    const auto node = static_cast<std::size_t>(w.active_nodes[k]);
+    const double mass = nodal_mass_[node];
+    const auto P = projector<Dim>(w.constraint[node], nodes.normal[node]);
+    Vec<Dim> inertia_and_weight;
+    for (int i = 0; i < Dim; ++i) {
+      const double acceleration = (nodes.v[node][i] - nodes.v_old[node][i]) / (theta * dt) -
+                                  (1.0 - theta) / theta * nodes.a[node][i];
+      inertia_and_weight[i] = mass * (settings_.gravity[i] - acceleration);
+    }
+    for (int i = 0; i < Dim; ++i) {
+      double projected = 0.0;
+      for (int j = 0; j < Dim; ++j) projected += P[i][j] * inertia_and_weight[j];
+      w.R[k * Dim + i] += projected;
+      // The inertia term m/(theta dt) I is added on all components: on the constrained
+      // ones it is the diagonal that keeps K~ nonsingular (header).
+      const double diagonal = mass > 0.0 ? mass / (theta * dt) : 1.0;
+      values[w.momentum_pattern.position(k, i, k, i)] += diagonal;
+    }
+  }
+  return all_ok;
+}
+
+template <int Dim>
+bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double dt) {
+  auto& w = *work_;
+  const auto& nodes = mesh.nodes;
+  constexpr int npe = Workspace::npe;
+  constexpr int packed = linalg::upper_size(npe);
+  const int ne = static_cast<int>(mesh.elements.size());
+  bool all_ok = true;
+
+#pragma omp parallel for schedule(static) reduction(&& : all_ok)
+  for (int e = 0; e < ne; ++e) {
+    const auto& element = mesh.elements.nodes[e];
+    std::array<Vec<Dim>, npe> x, v;
+    std::array<double, npe> p_old, p_rate;
+    for (int a = 0; a < npe; ++a) {
+      const auto node = static_cast<std::size_t>(element[a]);
+      x[a] = nodes.x[node];
+      v[a] = nodes.v[node];
+      p_old[a] = nodes.p_old[node];
+      p_rate[a] = nodes.p_rate[node];
+    }
+    double* He = w.element_H.data() + static_cast<std::size_t>(e) * packed;
+    double* Fe = w.element_F.data() + static_cast<std::size_t>(e) * npe;
+    fem::SimplexGeometry<Dim> g;
+    if (!fem::compute_geometry<Dim>(x, g)) {
+      all_ok = false;
+      std::fill(He, He + packed, 0.0);
+      std::fill(Fe, Fe + npe, 0.0);
+      w.element_tau[e] = 0.0;
+      w.element_volume[e] = 0.0;
+      continue;
+    }
+    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
+    const auto L = fem::velocity_gradient<Dim>(g, v);
+    w.element_L[e] = L;
+    const double mu_tau = stabilization_viscosity(materials_, element_viscosity_[e]);
+    fem::PressureElementInput in;
+    in.density = material.density;
+    in.bulk_modulus = material.bulk_modulus;
+    in.tau = fem::stabilization_tau(mu_tau, g.size, material.density, dt);
+    in.dt = dt;
+    in.divergence = fem::divergence<Dim>(L);
+    w.element_tau[e] = in.tau;
+    w.element_volume[e] = g.volume;
+    fem::pressure_element<Dim>(g, in, settings_.gravity, p_old, p_rate, He, Fe);
+  }
+
+  w.pressure_pattern.scatter(w.element_H, w.H);
+  const int n_active = static_cast<int>(w.active_nodes.size());
+  w.F.setZero(n_active);
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < npe; ++a) w.F[w.local[e][a]] += w.element_F[static_cast<std::size_t>(e) * npe + a];
+
+  // Free-surface faces (few; serial, in face order).
+  double* values = w.H.valuePtr();
+  const double theta = settings_.theta;
+  for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
+    if (!mesh.boundary.free_surface[f]) continue;
+    const int e = mesh.boundary.element[f];
+    if (w.element_volume[e] <= 0.0) continue;
+    const auto& face_nodes = mesh.boundary.nodes[f];
+    std::array<Vec<Dim>, Dim> face;
+    for (int a = 0; a < Dim; ++a) face[a] = nodes.x[static_cast<std::size_t>(face_nodes[a])];
+    Vec<Dim> opposite{};
+    for (auto node : mesh.elements.nodes[e]) {
+      if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end())
+        opposite = nodes.x[static_cast<std::size_t>(node)];
+    }
+    Vec<Dim> normal;
+    const double measure = fem::face_measure_and_normal<Dim>(face, opposite, normal);
+    if (!(measure > 0.0)) continue;
+    const auto& L = w.element_L[e];
+    double d_n = 0.0;
+    for (int i = 0; i < Dim; ++i)
+      for (int j = 0; j < Dim; ++j) d_n += normal[i] * 0.5 * (L[i][j] + L[j][i]) * normal[j];
+    const double surface_pressure = 2.0 * element_viscosity_[e] * d_n;
+    std::array<double, Dim> a_n;
+    for (int a = 0; a < Dim; ++a) {
+      const auto node = static_cast<std::size_t>(face_nodes[a]);
+      a_n[a] = 0.0;
+      for (int i = 0; i < Dim; ++i) {
+        const double acceleration =
+            (nodes.v[node][i] - nodes.v_old[node][i]) / (theta * dt) - (1.0 - theta) / theta * nodes.a[node][i];
+        a_n[a] += acceleration * normal[i];
+      }
+    }
+    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
+    double diagonal[Dim], rhs[Dim];
+    fem::free_surface_face<Dim>(measure, w.element_volume[e], w.element_tau[e], material.density, surface_pressure,
+                                a_n, diagonal, rhs);
+    for (int a = 0; a < Dim; ++a) {
+      const int row = w.active_index[static_cast<std::size_t>(face_nodes[a])];
+      values[w.pressure_pattern.position(row, 0, row, 0)] += diagonal[a];
+      w.F[row] += rhs[a];
+    }
+  }
+  return all_ok;
+}
+
+template <int Dim>
+void TwoStepScheme<Dim>::update_positions(ParticleMesh<Dim>& mesh, double dt) const {
+  auto& nodes = mesh.nodes;
+  const double theta = settings_.theta;
+  const int n = static_cast<int>(nodes.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (nodes.kind[i] != NodeKind::fluid) continue;
+    for (int d = 0; d < Dim; ++d)
+      nodes.x[i][d] = nodes.x_old[i][d] + dt * ((1.0 - theta) * nodes.v_old[i][d] + theta * nodes.v[i][d]);
+  }
+}
+
+template <int Dim>
+StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt) {
+  auto& w = *work_;
+  auto& nodes = mesh.nodes;
+  StepStatistics stats;
+  const int n_active = static_cast<int>(w.active_nodes.size());
+  const double theta = settings_.theta;
+
+  // Predictor: the velocity of the step start (rigid nodes: their prescribed value).
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    nodes.v[i] = nodes.v_old[i];
+    nodes.p[i] = nodes.p_old[i];
+  }
+  update_positions(mesh, dt);
+
+  // Scales for the relative errors when the fluid is (nearly) at rest: the velocity
+  // gravity gives in one step, and the hydrostatic pressure over one element.
+  double g_norm = 0.0, rho_max = 0.0, h_min = 0.0;
+  for (int d = 0; d < Dim; ++d) g_norm += settings_.gravity[d] * settings_.gravity[d];
+  g_norm = std::sqrt(g_norm);
+  for (const auto& material : materials_.materials) rho_max = std::max(rho_max, material.density);
+  h_min = 1.0e300;
+  for (int k = 0; k < n_active; ++k) {
+    const double h = nodes.h.empty() ? 0.0 : nodes.h[static_cast<std::size_t>(w.active_nodes[k])];
+    if (h > 0.0) h_min = std::min(h_min, h);
+  }
+  if (h_min == 1.0e300) h_min = 1.0e-2;
+  const double v_floor = std::sqrt(static_cast<double>(std::max(n_active, 1)) * Dim) * std::max(g_norm * dt, 1.0e-12);
+  const double p_floor = std::sqrt(static_cast<double>(std::max(n_active, 1))) * std::max(rho_max * g_norm * h_min, 1.0e-6);
+
+  w.p.resize(n_active);
+  for (int k = 0; k < n_active; ++k) w.p[k] = nodes.p[static_cast<std::size_t>(w.active_nodes[k])];
+  w.dv.setZero(n_active * Dim);
+
+  for (int iteration = 1; iteration <= settings_.max_iterations; ++iteration) {
+    stats.iterations = iteration;
+    auto start = Clock::now();
+    const bool momentum_ok = assemble_momentum(mesh, dt);
+    stats.assembly_seconds += seconds_since(start);
+    if (!momentum_ok) stats.inverted_element = true;
+
+    start = Clock::now();
+    if (!w.momentum_analyzed) {
+      w.momentum_solver->analyze(w.K);
+      w.momentum_analyzed = true;
+    }
+    w.momentum_solver->factorize(w.K);
+    w.dv.setZero();
+    const auto momentum = w.momentum_solver->solve(w.R, w.dv);
+    stats.momentum_solver_iterations += momentum.iterations;
+    stats.momentum_solve_seconds += seconds_since(start);
+
+    double dv_norm2 = 0.0, v_norm2 = 0.0;
+    for (int k = 0; k < n_active; ++k) {
+      const auto node = static_cast<std::size_t>(w.active_nodes[k]);
+      for (int d = 0; d < Dim; ++d) {
+        nodes.v[node][d] += w.dv[k * Dim + d];
+        dv_norm2 += w.dv[k * Dim + d] * w.dv[k * Dim + d];
+        v_norm2 += nodes.v[node][d] * nodes.v[node][d];
+      }
+    }
+    update_positions(mesh, dt);
+
+    start = Clock::now();
+    const bool pressure_ok = assemble_pressure(mesh, dt);
+    stats.assembly_seconds += seconds_since(start);
+    if (!pressure_ok) stats.inverted_element = true;
+    start = Clock::now();
+    if (!w.pressure_analyzed) {
+      w.pressure_solver->analyze(w.H);
+      w.pressure_analyzed = true;
+    }
+    w.pressure_solver->factorize(w.H);
+    linalg::Vector p_new = w.p;
+    const auto pressure = w.pressure_solver->solve(w.F, p_new);
+    stats.pressure_solver_iterations += pressure.iterations;
+    stats.pressure_solve_seconds += seconds_since(start);
+
+    const double dp_norm = (p_new - w.p).norm();
+    const double p_norm = p_new.norm();
+    w.p = p_new;
+    for (int k = 0; k < n_active; ++k) nodes.p[static_cast<std::size_t>(w.active_nodes[k])] = w.p[k];
+
+    stats.velocity_error = std::sqrt(dv_norm2) / std::max(std::sqrt(v_norm2), v_floor);
+    stats.pressure_error = dp_norm / std::max(p_norm, p_floor);
+    stats.finite = std::isfinite(stats.velocity_error) && std::isfinite(stats.pressure_error) &&
+                   momentum.success && pressure.success;
+    if (!stats.finite) return stats;
+    if (stats.velocity_error <= settings_.velocity_tolerance && stats.pressure_error <= settings_.pressure_tolerance) {
+      stats.converged = true;
+      break;
+    }
+  }
+
+  // End of step: acceleration and pressure rate for the next one; ballistic free nodes.
+  const int n = static_cast<int>(nodes.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const bool fluid = nodes.kind[i] == NodeKind::fluid;
+    if (w.active_index[i] < 0) {
+      if (!fluid) continue;
+      for (int d = 0; d < Dim; ++d) {
+        nodes.v[i][d] = nodes.v_old[i][d] + dt * settings_.gravity[d];
+        nodes.x[i][d] = nodes.x_old[i][d] + dt * 0.5 * (nodes.v_old[i][d] + nodes.v[i][d]);
+        nodes.a[i][d] = settings_.gravity[d];
+      }
+      nodes.p[i] = 0.0;
+      nodes.p_rate[i] = 0.0;
+      continue;
+    }
+    nodes.p_rate[i] = (nodes.p[i] - nodes.p_old[i]) / dt;
+    if (!fluid) continue;
+    for (int d = 0; d < Dim; ++d)
+      nodes.a[i][d] = (nodes.v[i][d] - nodes.v_old[i][d]) / (theta * dt) - (1.0 - theta) / theta * nodes.a[i][d];
+  }
+  return stats;
+}
+
+template class TwoStepScheme<2>;
+template class TwoStepScheme<3>;
+
+}  // namespace slidewave::solver

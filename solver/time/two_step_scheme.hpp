@@ -1,0 +1,97 @@
+// One time step of the FIC-stabilized two-step velocity-pressure implicit scheme
+// (reference paper Sec. 2.3.1): at each nonlinear iteration k
+//   1. K dv = R(v^k, p^k)            momentum, for velocity increments
+//   2. v^{k+1} = v^k + dv
+//   3. x^{k+1} = x^n + dt ((1-theta) v^n + theta v^{k+1})      updated Lagrangian
+//   4. H p^{k+1} = F_p(v^{k+1}, p^k)  continuity, for the pressure
+//   5. stresses from v^{k+1}, p^{k+1} (evaluated inside the next assembly)
+//   6. stop when |dv|/|v| <= e_v and |p^{k+1}-p^k|/|p| <= e_p.
+// Element terms: fem/fluid_element.hpp. Time integration of the velocity:
+//   a^{n+1} = (v^{n+1} - v^n) / (theta dt) - (1 - theta)/theta a^n,
+// theta = 1/2 is the trapezoidal rule whose inertia term is the paper's 2 rho / dt;
+// theta = 1 (backward Euler, the default) damps the start-up transient of a fluid
+// released from rest with zero pressure, which the trapezoidal rule keeps ringing.
+//
+// Boundary conditions: rigid no-slip nodes keep their velocity (prescribed); rigid
+// free-slip nodes keep the normal component (nodes.normal) and slide freely along the
+// wall. Both are imposed by projection, which keeps K symmetric positive definite:
+//   K~ = P K_stiffness P + (m/(theta dt)) I,  R~ = P R,  P = 0 (no-slip) or I - n n^T (slip).
+// Rigid nodes do not move (walls are fixed in this version).
+#pragma once
+
+#include "solver/linalg/linear_solver.hpp"
+#include "solver/materials/material.hpp"
+#include "solver/mesh/particle_mesh.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace slidewave::solver {
+
+template <int Dim>
+struct SchemeSettings {
+  Vec<Dim> gravity{};
+  double theta = 1.0;
+  double velocity_tolerance = 1.0e-4;   // e_v
+  double pressure_tolerance = 1.0e-4;   // e_p
+  int max_iterations = 10;
+  // Bulk tangent kappa_t = min(kappa theta dt, factor rho h^2 / (theta dt)): the cap keeps
+  // the volumetric stiffness of K comparable to its mass term (K stays well conditioned
+  // for CG); it changes the convergence path of the iteration, not its fixed point.
+  double bulk_tangent_factor = 1.0;
+  linalg::SolverSettings momentum_solver{linalg::SolverKind::cg_jacobi, 1.0e-10, 2000};
+  linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
+};
+
+struct StepStatistics {
+  int iterations = 0;
+  double velocity_error = 0.0;
+  double pressure_error = 0.0;
+  bool converged = false;
+  bool finite = true;
+  bool inverted_element = false;       // an element turned inside out during the iterations
+  int momentum_solver_iterations = 0;  // summed over the nonlinear iterations
+  int pressure_solver_iterations = 0;
+  double assembly_seconds = 0.0;
+  double momentum_solve_seconds = 0.0;
+  double pressure_solve_seconds = 0.0;
+};
+
+template <int Dim>
+class TwoStepScheme {
+ public:
+  TwoStepScheme(MaterialTable materials, SchemeSettings<Dim> settings);
+  ~TwoStepScheme();
+
+  // After every change of connectivity (remesh): numbering of the active nodes (those in
+  // an element), element materials (mixed rule of materials/), matrix patterns, and the
+  // symbolic analysis of the linear solvers. Not repeated within a step.
+  void set_mesh(ParticleMesh<Dim>& mesh);
+
+  // Advances from the state saved at the step start (x_old, v_old, p_old, a, p_rate) to
+  // t + dt. Leaves x, v, p of the end of the step and updates a and p_rate. Non-active
+  // (isolated) fluid nodes fly ballistically under gravity.
+  StepStatistics solve_step(ParticleMesh<Dim>& mesh, double dt);
+
+  const MaterialTable& materials() const { return materials_; }
+  const SchemeSettings<Dim>& settings() const { return settings_; }
+  SchemeSettings<Dim>& settings() { return settings_; }
+  // Lumped nodal mass (kg) of the last assembly (0 for non-active nodes).
+  const std::vector<double>& nodal_mass() const { return nodal_mass_; }
+  // Apparent viscosity per element of the last assembly.
+  const std::vector<double>& element_viscosity() const { return element_viscosity_; }
+
+ private:
+  struct Workspace;
+  bool assemble_momentum(const ParticleMesh<Dim>& mesh, double dt);
+  bool assemble_pressure(const ParticleMesh<Dim>& mesh, double dt);
+  void update_positions(ParticleMesh<Dim>& mesh, double dt) const;
+
+  MaterialTable materials_;
+  SchemeSettings<Dim> settings_;
+  std::unique_ptr<Workspace> work_;
+  std::vector<double> nodal_mass_;
+  std::vector<double> element_viscosity_;
+};
+
+}  // namespace slidewave::solver

@@ -1,0 +1,7 @@
+# The PFEM scheme: materials, element kernels, linear solvers, hydrostatic columns.
+include(GoogleTest)
+foreach(name test_materials test_linalg test_elements test_hydrostatic)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE slidewave_solver slidewave_warnings GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

@@ -95,7 +95,8 @@ std::optional<FileSummary> summarize_case_file(const fs::path& file) {
 }
 
 std::optional<FileSummary> summarize_json(const fs::path& file) {
-  if (lower_extension(file) != ".json") return std::nullopt;
+  const std::string ext = lower_extension(file);
+  if (ext != ".json" && ext != ".geojson") return std::nullopt;
   std::ifstream in(file, std::ios::binary);
   ordered_json document;
   try {
@@ -114,7 +115,9 @@ std::optional<FileSummary> summarize_json(const fs::path& file) {
   } else if (document.is_array()) {
     d["size"] = document.size();
   }
-  return FileSummary{"JSON", std::move(d)};
+  if (document.is_object() && document.value("type", "") == "FeatureCollection" && document.contains("features"))
+    d["features"] = document["features"].size();
+  return FileSummary{ext == ".geojson" ? "GeoJSON" : "JSON", std::move(d)};
 }
 
 std::string render_text(const fs::path& file, const FileSummary& summary) {
@@ -137,7 +140,7 @@ int cmd_info(const fs::path& file, bool json) {
     }
   }
   throw formats::InputError(formats::Diagnostic{
-      file, 0, "", fmt::format("format not recognised by this version (extension '{}'); known: case file (.toml), JSON (.json)",
+      file, 0, "", fmt::format("format not recognised by this version (extension '{}'); known: case file (.toml), JSON (.json, .geojson)",
                                file.extension().string())});
 }
 

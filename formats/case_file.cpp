@@ -82,6 +82,11 @@ class Problems {
     list_.push_back(Diagnostic{file_, line, std::move(key), std::move(message)});
   }
   bool empty() const { return list_.empty(); }
+  // A misspelt key also makes the right one "missing": the did-you-mean says it all, so the
+  // missing-key report is dropped.
+  void drop_missing(const std::string& key) {
+    std::erase_if(list_, [&](const Diagnostic& d) { return d.key == key && d.message.rfind("missing (required)", 0) == 0; });
+  }
   std::vector<Diagnostic> sorted() const {
     auto list = list_;
     std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
@@ -273,8 +278,10 @@ class Table {
       const toml::value& v = table_->as_table().at(key);
       const std::string suggestion = closest_match(key, known_);
       std::string message = "unknown key";
-      if (!suggestion.empty())
+      if (!suggestion.empty()) {
         message += fmt::format("; did you mean '{}'?", suggestion);
+        problems_->drop_missing(key_path(suggestion));
+      }
       else if (!known_.empty())
         message += fmt::format(" (known here: {})", fmt::join(known_, ", "));
       problems_->add(line_of(v), key_path(key), message);

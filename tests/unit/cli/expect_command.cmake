@@ -1,0 +1,60 @@
+# Test driver: runs a command, then checks its exit code and that its output (stdout and
+# stderr together) holds every expected text. cmake -P with:
+#   -DCOMMAND="prog|arg|..."   the command (a CMake list)
+#   -DWORKDIR=dir              where to run it
+#   -DEXPECT_RC=n              the exit code it must return
+#   -DEXPECT="text|..."        literal texts that must appear (optional)
+#   -DEXPECT_FROM=file         more texts: each "# expect: TEXT" line of file (a case file or
+#                              its .expect sidecar), prefixed with -DEXPECT_PREFIX (the case
+#                              path as given), so ":12: key: msg" means "case.toml:12: key: msg";
+#                              "# expect-text: TEXT" lines are looked for without the prefix
+#   -DREJECT="text|..."        literal texts that must not appear (e.g. a parser's raw dump)
+# Lists arrive joined with "|" (add_test splits arguments at ";").
+string(REPLACE "|" ";" COMMAND "${COMMAND}")
+string(REPLACE "|" ";" EXPECT "${EXPECT}")
+string(REPLACE "|" ";" REJECT "${REJECT}")
+execute_process(COMMAND ${COMMAND} WORKING_DIRECTORY "${WORKDIR}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+set(failed FALSE)
+if(NOT "${rc}" STREQUAL "${EXPECT_RC}")
+  message("exit code ${rc}, expected ${EXPECT_RC}")
+  set(failed TRUE)
+endif()
+set(expected ${EXPECT})
+if(EXPECT_FROM)
+  file(STRINGS "${EXPECT_FROM}" lines REGEX "^# expect: ")
+  file(STRINGS "${EXPECT_FROM}" plain_lines REGEX "^# expect-text: ")
+  if(NOT lines)
+    message("no '# expect: ' line in ${EXPECT_FROM}: a bad case must say what it expects")
+    set(failed TRUE)
+  endif()
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^# expect: " "" text "${line}")
+    string(REPLACE ";" "<semicolon>" text "${text}")  # keep "a; b" one list element
+    list(APPEND expected "${EXPECT_PREFIX}${text}")
+  endforeach()
+  foreach(line IN LISTS plain_lines)
+    string(REGEX REPLACE "^# expect-text: " "" text "${line}")
+    string(REPLACE ";" "<semicolon>" text "${text}")
+    list(APPEND expected "${text}")
+  endforeach()
+endif()
+foreach(text IN LISTS expected)
+  string(REPLACE "<semicolon>" ";" text "${text}")
+  string(FIND "${all}" "${text}" at)
+  if(at EQUAL -1)
+    message("missing from the output: ${text}")
+    set(failed TRUE)
+  endif()
+endforeach()
+foreach(text IN LISTS REJECT)
+  string(FIND "${all}" "${text}" at)
+  if(NOT at EQUAL -1)
+    message("must not appear in the output: ${text}")
+    set(failed TRUE)
+  endif()
+endforeach()
+if(failed)
+  message(FATAL_ERROR "command: ${COMMAND}\n--- output ---\n${all}")
+endif()

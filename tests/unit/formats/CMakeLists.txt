@@ -1,0 +1,5 @@
+# formats: the case-file reader (values, defaults, every problem at once) and atomic writes.
+include(GoogleTest)
+add_executable(formats_test case_file_test.cpp atomic_file_test.cpp)
+target_link_libraries(formats_test PRIVATE slidewave_formats GTest::gtest_main slidewave_warnings)
+gtest_discover_tests(formats_test TEST_PREFIX formats.)

@@ -60,7 +60,7 @@ std::optional<FileSummary> summarize_case_file(const fs::path& file) {
   if (config.reservoir) sections.push_back("reservoir");
   if (config.dam) sections.push_back("dam");
   if (config.geometry) sections.push_back("geometry");
-  sections.insert(sections.end(), {"mesh", "materials", "parts", "solver", "output"});
+  sections.insert(sections.end(), {"materials", "parts", "solver"});
   if (!config.probes.empty()) sections.push_back("probes");
   if (!config.sections.empty()) sections.push_back("sections");
   d["sections"] = sections;

@@ -72,3 +72,11 @@ include(GoogleTest)
 add_executable(cli_progress_test progress_test.cpp)
 target_link_libraries(cli_progress_test PRIVATE slidewave_cli GTest::gtest_main slidewave_warnings)
 gtest_discover_tests(cli_progress_test TEST_PREFIX cli.)
+
+# The demo case stays valid; common options work before and after the subcommand.
+slidewave_cli_test(cli.demo_case_is_valid 0 ${PROJECT_SOURCE_DIR}/cases/demo
+  ARGS validate case.toml EXPECT "case.toml: valid")
+slidewave_cli_test(cli.common_options_before_subcommand 0 ${here}
+  ARGS -vv --progress=never validate good_cases/nested/deeper/case.toml EXPECT "valid")
+slidewave_cli_test(cli.common_options_after_subcommand 0 ${here}
+  ARGS validate --log-level=debug --overwrite good_cases/nested/deeper/case.toml EXPECT "valid")

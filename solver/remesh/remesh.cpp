@@ -1,0 +1,393 @@
+#include "solver/remesh/remesh.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "solver/mesh/geometry.hpp"
+
+namespace slidewave::solver {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+constexpr std::int32_t no_index = -1;
+
+// Vertex info: node index. Cell info: element index in the kept mesh, or -1 when dropped.
+template <int Dim>
+struct Cgal;
+
+template <>
+struct Cgal<2> {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::int32_t, Kernel>;
+  using Fb = CGAL::Triangulation_face_base_with_info_2<std::int32_t, Kernel>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+  using Triangulation = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
+  using Point = Kernel::Point_2;
+  using Cell = Triangulation::Face_handle;
+  using Vertex = Triangulation::Vertex_handle;
+  static Point point(const Vec<2>& x) { return {x[0], x[1]}; }
+  static auto cells(const Triangulation& t) { return t.finite_face_handles(); }
+  static std::size_t cell_count(const Triangulation& t) { return t.number_of_faces(); }
+  template <typename F>
+  static void for_each_edge(const Triangulation& t, F&& f) {
+    for (const auto& e : t.finite_edges())
+      f(e.first->vertex(Triangulation::cw(e.second))->info(), e.first->vertex(Triangulation::ccw(e.second))->info());
+  }
+};
+
+template <>
+struct Cgal<3> {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_3<std::int32_t, Kernel>;
+  using Cb = CGAL::Triangulation_cell_base_with_info_3<std::int32_t, Kernel, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+  using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Sequential_tag>;
+  using Triangulation = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+  using Point = Kernel::Point_3;
+  using Cell = Triangulation::Cell_handle;
+  using Vertex = Triangulation::Vertex_handle;
+  static Point point(const Vec<3>& x) { return {x[0], x[1], x[2]}; }
+  static auto cells(const Triangulation& t) { return t.finite_cell_handles(); }
+  static std::size_t cell_count(const Triangulation& t) { return t.number_of_finite_cells(); }
+  template <typename F>
+  static void for_each_edge(const Triangulation& t, F&& f) {
+    for (const auto& e : t.finite_edges()) f(e.first->vertex(e.second)->info(), e.first->vertex(e.third)->info());
+  }
+};
+
+template <int Dim>
+using Triangulation = typename Cgal<Dim>::Triangulation;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int Dim>
+void build(Triangulation<Dim>& t, const Nodes<Dim>& nodes) {
+  std::vector<std::pair<typename Cgal<Dim>::Point, std::int32_t>> points;
+  points.reserve(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) points.emplace_back(Cgal<Dim>::point(nodes.x[i]), static_cast<std::int32_t>(i));
+  // The range insertion sorts the points along a Hilbert curve first (spatial sort), which
+  // makes point location walk a short way from the previous vertex: O(n log n) overall.
+  t.insert(points.begin(), points.end());
+}
+
+template <int Dim>
+std::array<std::int32_t, Dim + 1> cell_nodes(const typename Cgal<Dim>::Cell& c) {
+  std::array<std::int32_t, Dim + 1> ids{};
+  for (int k = 0; k <= Dim; ++k) ids[static_cast<std::size_t>(k)] = c->vertex(k)->info();
+  return ids;
+}
+
+template <int Dim>
+std::array<Vec<Dim>, Dim + 1> positions(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids) {
+  std::array<Vec<Dim>, Dim + 1> p{};
+  for (int k = 0; k <= Dim; ++k) p[static_cast<std::size_t>(k)] = nodes.x[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+  return p;
+}
+
+bool is_rigid(NodeKind kind) { return kind != NodeKind::fluid; }
+
+// Measure of the regular simplex of edge h: sqrt(3)/4 h^2 (triangle), h^3 / (6 sqrt 2) (tet).
+template <int Dim>
+double regular_simplex_measure(double h) {
+  if constexpr (Dim == 2) return std::numbers::sqrt3 / 4.0 * h * h;
+  else return h * h * h / (6.0 * std::numbers::sqrt2);
+}
+
+template <int Dim>
+double mean_h(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids) {
+  double s = 0.0;
+  for (const auto i : ids) s += nodes.h[static_cast<std::size_t>(i)];
+  return s / (Dim + 1);
+}
+
+// The alpha-shape and rigid filters: the cell info becomes the element index (-1: dropped).
+template <int Dim>
+void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, double alpha, RemeshStats& stats) {
+  std::int32_t next = 0;
+  stats.dropped_alpha = stats.dropped_rigid = 0;
+  for (auto c : Cgal<Dim>::cells(t)) {
+    const auto ids = cell_nodes<Dim>(c);
+    c->info() = no_index;
+    const bool all_rigid = std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
+    if (all_rigid) {
+      ++stats.dropped_rigid;
+      continue;
+    }
+    if (circumradius<Dim>(positions(nodes, ids)) > alpha * mean_h(nodes, ids)) {
+      ++stats.dropped_alpha;
+      continue;
+    }
+    c->info() = next++;
+  }
+  stats.elements = static_cast<std::size_t>(next);
+  stats.delaunay_cells = Cgal<Dim>::cell_count(t);
+}
+
+// Majority material of the fluid nodes, ties to the lowest index (see remesh.hpp).
+template <int Dim>
+std::int32_t element_material(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids) {
+  std::int32_t best = no_index;
+  int best_votes = 0;
+  for (const auto i : ids) {
+    const std::int32_t m = nodes.material[static_cast<std::size_t>(i)];
+    if (is_rigid(nodes.kind[static_cast<std::size_t>(i)]) || m < 0) continue;
+    int votes = 0;
+    for (const auto j : ids)
+      if (!is_rigid(nodes.kind[static_cast<std::size_t>(j)]) && nodes.material[static_cast<std::size_t>(j)] == m) ++votes;
+    if (votes > best_votes || (votes == best_votes && m < best)) {
+      best = m;
+      best_votes = votes;
+    }
+  }
+  return best;
+}
+
+// Face of cell c opposite its vertex `skip`, oriented with the outward normal.
+template <int Dim>
+std::array<std::int32_t, Dim> outward_face(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, int skip) {
+  std::array<std::int32_t, Dim> f{};
+  for (int k = 0, j = 0; k <= Dim; ++k)
+    if (k != skip) f[static_cast<std::size_t>(j++)] = ids[static_cast<std::size_t>(k)];
+  const auto& opposite = nodes.x[static_cast<std::size_t>(ids[static_cast<std::size_t>(skip)])];
+  const auto& a = nodes.x[static_cast<std::size_t>(f[0])];
+  const auto& b = nodes.x[static_cast<std::size_t>(f[1])];
+  Vec<Dim> normal{};
+  if constexpr (Dim == 2) {
+    normal = {b[1] - a[1], -(b[0] - a[0])};  // right of a->b
+  } else {
+    normal = cross(sub(b, a), sub(nodes.x[static_cast<std::size_t>(f[2])], a));
+  }
+  if (dot(normal, sub(a, opposite)) < 0.0) std::swap(f[0], f[1]);
+  return f;
+}
+
+// Elements, their materials, boundary faces and node flags from the filtered triangulation.
+template <int Dim>
+void extract(const Triangulation<Dim>& t, ParticleMesh<Dim>& mesh, RemeshStats& stats) {
+  Nodes<Dim>& nodes = mesh.nodes;
+  Elements<Dim>& elements = mesh.elements;
+  BoundaryFaces<Dim>& boundary = mesh.boundary;
+  elements.nodes.clear();
+  elements.material.clear();
+  elements.nodes.reserve(stats.elements);
+  elements.material.reserve(stats.elements);
+  boundary.nodes.clear();
+  boundary.element.clear();
+  boundary.free_surface.clear();
+  std::vector<std::uint8_t> in_element(nodes.size(), 0);
+  std::fill(nodes.free_surface.begin(), nodes.free_surface.end(), std::uint8_t{0});
+  stats.free_surface_faces = 0;
+
+  for (auto c : Cgal<Dim>::cells(t)) {
+    if (c->info() == no_index) continue;
+    const auto ids = cell_nodes<Dim>(c);
+    elements.nodes.push_back(ids);
+    elements.material.push_back(element_material(nodes, ids));
+    for (const auto i : ids) in_element[static_cast<std::size_t>(i)] = 1;
+    for (int k = 0; k <= Dim; ++k) {
+      const auto neighbour = c->neighbor(k);
+      if (!t.is_infinite(neighbour) && neighbour->info() != no_index) continue;
+      const auto face = outward_face(nodes, ids, k);
+      const bool free = std::any_of(face.begin(), face.end(), [&](std::int32_t i) { return !is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
+      boundary.nodes.push_back(face);
+      boundary.element.push_back(c->info());
+      boundary.free_surface.push_back(free ? 1 : 0);
+      if (!free) continue;
+      ++stats.free_surface_faces;
+      for (const auto i : face)
+        if (!is_rigid(nodes.kind[static_cast<std::size_t>(i)])) nodes.free_surface[static_cast<std::size_t>(i)] = 1;
+    }
+  }
+  stats.boundary_faces = boundary.size();
+  stats.free_surface_nodes = stats.isolated_nodes = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    // Rigid nodes in no element stay where the wall puts them: only fluid nodes fly.
+    nodes.isolated[i] = (!in_element[i] && !is_rigid(nodes.kind[i])) ? 1 : 0;
+    stats.isolated_nodes += nodes.isolated[i];
+    stats.free_surface_nodes += nodes.free_surface[i];
+  }
+}
+
+// Keeps the nodes with keep[i] (in order) and appends `added`; returns old -> new index.
+template <int Dim>
+std::vector<std::int32_t> compact_nodes(Nodes<Dim>& nodes, const std::vector<char>& keep, const Nodes<Dim>& added) {
+  std::vector<std::int32_t> new_index(nodes.size(), no_index);
+  std::size_t next = 0;
+  const auto move_all = [&](auto& field, const auto& extra) {
+    std::size_t w = 0;
+    for (std::size_t r = 0; r < field.size(); ++r)
+      if (keep[r]) field[w++] = field[r];
+    field.resize(w);
+    field.insert(field.end(), extra.begin(), extra.end());
+  };
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (keep[i]) new_index[i] = static_cast<std::int32_t>(next++);
+  move_all(nodes.x, added.x);
+  move_all(nodes.v, added.v);
+  move_all(nodes.v_old, added.v_old);
+  move_all(nodes.x_old, added.x_old);
+  move_all(nodes.normal, added.normal);
+  move_all(nodes.p, added.p);
+  move_all(nodes.p_old, added.p_old);
+  move_all(nodes.kind, added.kind);
+  move_all(nodes.group, added.group);
+  move_all(nodes.material, added.material);
+  move_all(nodes.free_surface, added.free_surface);
+  move_all(nodes.isolated, added.isolated);
+  move_all(nodes.h, added.h);
+  return new_index;
+}
+
+template <int Dim>
+void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, std::int32_t material) {
+  constexpr double w = 1.0 / (Dim + 1);
+  Vec<Dim> x{}, v{}, v_old{}, x_old{};
+  double p = 0.0, p_old = 0.0, h = 0.0;
+  for (const auto id : ids) {
+    const auto i = static_cast<std::size_t>(id);
+    x = add(x, scale(nodes.x[i], w));
+    x_old = add(x_old, scale(nodes.x_old[i], w));
+    v = add(v, scale(nodes.v[i], w));
+    v_old = add(v_old, scale(nodes.v_old[i], w));
+    p += w * nodes.p[i];
+    p_old += w * nodes.p_old[i];
+    h += w * nodes.h[i];
+  }
+  added.x.push_back(x);
+  added.x_old.push_back(x_old);
+  added.v.push_back(v);
+  added.v_old.push_back(v_old);
+  added.normal.push_back(Vec<Dim>{});
+  added.p.push_back(p);
+  added.p_old.push_back(p_old);
+  added.kind.push_back(NodeKind::fluid);
+  added.group.push_back(BoundaryGroup::none);
+  added.material.push_back(material);
+  added.free_surface.push_back(0);
+  added.isolated.push_back(0);
+  added.h.push_back(h);
+}
+
+// Node removal and insertion on the filtered triangulation (see remesh.hpp). Updates the
+// triangulation in place (vertex removal and insertion are local operations, far cheaper
+// than a new triangulation) and renumbers the nodes. Returns whether anything changed.
+template <int Dim>
+bool manage_nodes(Triangulation<Dim>& t, Nodes<Dim>& nodes, const RemeshSettings& settings, RemeshStats& stats) {
+  const std::size_t n = nodes.size();
+  std::vector<typename Cgal<Dim>::Vertex> vertex(n);
+  for (auto v : t.finite_vertex_handles()) vertex[static_cast<std::size_t>(v->info())] = v;
+
+  // Boundary of the current filtered mesh: nodes of dropped or hull cells next to kept ones.
+  std::vector<char> interior(n, 0), on_boundary(n, 0);
+  for (auto c : Cgal<Dim>::cells(t)) {
+    if (c->info() == no_index) continue;
+    const auto ids = cell_nodes<Dim>(c);
+    for (const auto i : ids) interior[static_cast<std::size_t>(i)] = 1;
+    for (int k = 0; k <= Dim; ++k) {
+      const auto nb = c->neighbor(k);
+      if (!t.is_infinite(nb) && nb->info() != no_index) continue;
+      for (int j = 0; j <= Dim; ++j)
+        if (j != k) on_boundary[static_cast<std::size_t>(ids[static_cast<std::size_t>(j)])] = 1;
+    }
+  }
+  std::vector<char> keep(n, 1), protect(n, 0);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (vertex[i] == typename Cgal<Dim>::Vertex() && !is_rigid(nodes.kind[i])) {
+      keep[i] = 0;  // coincides with another node: Delaunay kept only one of them
+      ++removed;
+    }
+  const auto removable = [&](std::int32_t i) {
+    const auto k = static_cast<std::size_t>(i);
+    return keep[k] && !protect[k] && !is_rigid(nodes.kind[k]) && interior[k] && !on_boundary[k];
+  };
+  Cgal<Dim>::for_each_edge(t, [&](std::int32_t a, std::int32_t b) {
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+    if (!keep[ia] || !keep[ib]) return;
+    const double limit = settings.removal_distance * 0.5 * (nodes.h[ia] + nodes.h[ib]);
+    if (distance(nodes.x[ia], nodes.x[ib]) >= limit) return;
+    const std::int32_t first = std::max(a, b), second = std::min(a, b);  // higher index goes
+    const std::int32_t victim = removable(first) ? first : removable(second) ? second : no_index;
+    if (victim == no_index) return;
+    keep[static_cast<std::size_t>(victim)] = 0;
+    protect[static_cast<std::size_t>(victim == a ? b : a)] = 1;  // its partner stays
+    ++removed;
+  });
+
+  Nodes<Dim> added;
+  std::vector<typename Cgal<Dim>::Cell> hints;
+  const double ratio = std::pow(settings.insertion_size_ratio, Dim);
+  for (auto c : Cgal<Dim>::cells(t)) {
+    if (c->info() == no_index) continue;
+    const auto ids = cell_nodes<Dim>(c);
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return !keep[static_cast<std::size_t>(i)]; })) continue;
+    const double measure = std::abs(simplex_measure<Dim>(positions(nodes, ids)));
+    if (measure <= ratio * regular_simplex_measure<Dim>(mean_h(nodes, ids))) continue;
+    push_interpolated(added, nodes, ids, element_material(nodes, ids));
+    hints.push_back(c);
+  }
+  stats.nodes_removed = removed;
+  stats.nodes_inserted = added.size();
+  if (removed == 0 && added.size() == 0) return false;
+
+  // Insert first (the hints are cells of the current triangulation), then remove.
+  std::vector<typename Cgal<Dim>::Vertex> new_vertices;
+  new_vertices.reserve(added.size());
+  for (std::size_t k = 0; k < added.size(); ++k) {
+    auto v = t.insert(Cgal<Dim>::point(added.x[k]), hints[k]);
+    new_vertices.push_back(v);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!keep[i] && vertex[i] != typename Cgal<Dim>::Vertex()) t.remove(vertex[i]);
+
+  const auto new_index = compact_nodes(nodes, keep, added);
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i] && vertex[i] != typename Cgal<Dim>::Vertex()) vertex[i]->info() = new_index[i];
+  const std::size_t first_added = nodes.size() - added.size();
+  for (std::size_t k = 0; k < new_vertices.size(); ++k) new_vertices[k]->info() = static_cast<std::int32_t>(first_added + k);
+  return true;
+}
+
+}  // namespace
+
+template <int Dim>
+RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  RemeshStats stats;
+  Triangulation<Dim> t;
+  build<Dim>(t, mesh.nodes);
+  stats.seconds_delaunay = seconds_since(start);
+  filter_cells<Dim>(t, mesh.nodes, settings.alpha, stats);
+  if (settings.manage_nodes && manage_nodes<Dim>(t, mesh.nodes, settings, stats))
+    filter_cells<Dim>(t, mesh.nodes, settings.alpha, stats);
+  extract<Dim>(t, mesh, stats);
+  stats.seconds_total = seconds_since(start);
+  return stats;
+}
+
+template <int Dim>
+std::size_t bare_delaunay(const Nodes<Dim>& nodes) {
+  Triangulation<Dim> t;
+  build<Dim>(t, nodes);
+  return Cgal<Dim>::cell_count(t);
+}
+
+template RemeshStats remesh<2>(ParticleMesh<2>&, const RemeshSettings&);
+template RemeshStats remesh<3>(ParticleMesh<3>&, const RemeshSettings&);
+template std::size_t bare_delaunay<2>(const Nodes<2>&);
+template std::size_t bare_delaunay<3>(const Nodes<3>&);
+
+}  // namespace slidewave::solver

@@ -1,0 +1,76 @@
+// The PFEM remeshing of every time step (reference paper Sec. 2.3.2, Idelsohn et al. 2004).
+//
+// The elements of the previous step are forgotten; only the nodes and their values are kept.
+// A Delaunay triangulation (CGAL) of ALL nodes, fluid and rigid, gives the convex hull of the
+// cloud filled with simplices. The alpha-shape criterion then recovers the actual domain:
+// a simplex whose circumradius R exceeds alpha times the mean mesh size h of its nodes spans
+// a gap between nodes that are not neighbours in the continuum (a splash, the air above a
+// wave, the space between two blobs) and is dropped. Simplices made only of rigid nodes are
+// walls, not fluid, and are dropped too. The faces of the kept mesh that belong to a single
+// kept simplex are its boundary; those with at least one non-rigid node are free surface.
+// Fluid nodes left in no simplex are isolated: the scheme moves them ballistically.
+//
+// Mesh quality (RemeshSettings::manage_nodes): nodes move with the flow, so they bunch up
+// where the flow converges and spread where it stretches.
+//   - a fluid node that comes closer than removal_distance * h to another node is removed,
+//     but only if it is an interior node (not free surface, not isolated): removing an
+//     interior node does not move the boundary of the domain, so the volume is kept;
+//     the node with the higher index of a close pair goes (deterministic), rigid nodes never;
+//     exact duplicates (Delaunay keeps only one of coincident points) are always removed;
+//   - a node is inserted at the centroid of a kept simplex whose measure (area, volume)
+//     exceeds insertion_size_ratio^Dim times that of a regular simplex of edge h. The
+//     centroid lies inside the simplex, so the domain does not change, and the P1
+//     interpolation there is the mean of the vertex values (velocity, pressure, h); the new
+//     node takes the simplex's material.
+// Node removal and insertion renumber the nodes: every Nodes array is compacted (survivors in
+// their previous order, then the inserted nodes), so callers index only by the new numbers.
+//
+// Element material for mixed water/slide simplices: the majority material of the simplex's
+// fluid nodes; a tie goes to the lowest material index (the first in the material table).
+// Rigid nodes do not vote.
+//
+// Orientation: elements are positively oriented (counter-clockwise triangles, tetrahedra with
+// positive volume); boundary faces are oriented with the outward normal (2D: edge a->b has
+// the domain on its left; 3D: (b-a)x(c-a) points out of the domain).
+//
+// Deterministic: the same nodes give the same elements in the same order (CGAL's spatial sort
+// uses a fixed-seed shuffle; the single-threaded insertion and the iteration are ordered).
+#pragma once
+
+#include <cstddef>
+
+#include "solver/mesh/particle_mesh.hpp"
+
+namespace slidewave::solver {
+
+struct RemeshSettings {
+  double alpha = 1.3;                 // alpha-shape parameter (case: solver.alpha)
+  bool manage_nodes = true;           // node removal and insertion for mesh quality
+  double removal_distance = 0.3;      // fraction of h below which an interior fluid node goes
+  double insertion_size_ratio = 1.5;  // element size / h above which a node is inserted
+};
+
+struct RemeshStats {
+  std::size_t delaunay_cells = 0;     // finite simplices of the final triangulation
+  std::size_t elements = 0;           // kept after the filters
+  std::size_t dropped_alpha = 0;      // removed by the alpha criterion
+  std::size_t dropped_rigid = 0;      // made only of rigid nodes
+  std::size_t boundary_faces = 0;
+  std::size_t free_surface_faces = 0;
+  std::size_t free_surface_nodes = 0;
+  std::size_t isolated_nodes = 0;
+  std::size_t nodes_removed = 0;
+  std::size_t nodes_inserted = 0;
+  double seconds_delaunay = 0.0;      // triangulation (first build)
+  double seconds_total = 0.0;         // whole remesh
+};
+
+template <int Dim>
+RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings);
+
+// Only the Delaunay triangulation of the nodes, nothing else (the reference of bench/remesh).
+// Returns the number of finite simplices.
+template <int Dim>
+std::size_t bare_delaunay(const Nodes<Dim>& nodes);
+
+}  // namespace slidewave::solver

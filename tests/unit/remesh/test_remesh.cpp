@@ -1,0 +1,270 @@
+#include "solver/remesh/remesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "solver/mesh/measures.hpp"
+
+namespace slidewave {
+namespace {
+
+using solver::NodeKind;
+using solver::ParticleMesh;
+using solver::Vec;
+
+// Appends a node with every Nodes field filled.
+template <int Dim>
+void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, double h, Vec<Dim> v = {}, double p = 0.0) {
+  auto& n = mesh.nodes;
+  n.x.push_back(x);
+  n.x_old.push_back(x);
+  n.v.push_back(v);
+  n.v_old.push_back(v);
+  n.normal.push_back({});
+  n.p.push_back(p);
+  n.p_old.push_back(p);
+  n.kind.push_back(kind);
+  n.group.push_back(kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall);
+  n.material.push_back(kind == NodeKind::fluid ? 0 : -1);
+  n.free_surface.push_back(0);
+  n.isolated.push_back(0);
+  n.h.push_back(h);
+}
+
+template <int Dim>
+ParticleMesh<Dim> empty_mesh() {
+  ParticleMesh<Dim> mesh;
+  mesh.material_names = {"water", "slide"};
+  return mesh;
+}
+
+// Fluid lattice of spacing `spacing` on [origin, origin + count * spacing] in each direction.
+template <int Dim>
+void add_lattice(ParticleMesh<Dim>& mesh, Vec<Dim> origin, std::array<int, Dim> count, double spacing, double h) {
+  std::array<int, Dim> i{};
+  while (true) {
+    Vec<Dim> x = origin;
+    for (int d = 0; d < Dim; ++d) x[d] += i[d] * spacing;
+    add_node<Dim>(mesh, x, NodeKind::fluid, h);
+    int d = 0;
+    while (d < Dim && ++i[d] > count[d]) i[d++] = 0;
+    if (d == Dim) break;
+  }
+}
+
+solver::RemeshSettings filter_only(double alpha = 1.3) {
+  solver::RemeshSettings s;
+  s.alpha = alpha;
+  s.manage_nodes = false;
+  return s;
+}
+
+TEST(Remesh, SquareColumnLatticeGivesTheExactArea) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1;
+  add_lattice<2>(mesh, {0, 0}, {10, 20}, h, h);  // a 1 m x 2 m column
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_NEAR(solver::total_measure(mesh), 1.0 * 2.0, 1e-12);
+  EXPECT_EQ(stats.elements, 2u * 10u * 20u);
+  EXPECT_EQ(stats.dropped_alpha, 0u);
+  EXPECT_EQ(mesh.boundary.size(), 2u * (10u + 20u));  // the perimeter, in edges of length h
+  for (const auto& element : mesh.elements.nodes) {
+    std::array<Vec<2>, 3> p{};
+    for (int k = 0; k < 3; ++k) p[k] = mesh.nodes.x[element[k]];
+    EXPECT_GT(solver::simplex_measure<2>(p), 0.0) << "elements are counter-clockwise";
+  }
+}
+
+TEST(Remesh, CubeColumnLatticeGivesTheExactVolume) {
+  auto mesh = empty_mesh<3>();
+  const double h = 0.1;
+  add_lattice<3>(mesh, {0, 0, 0}, {6, 6, 12}, h, h);  // a 0.6 x 0.6 x 1.2 m column
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_NEAR(solver::total_measure(mesh), 0.6 * 0.6 * 1.2, 1e-12);
+  EXPECT_EQ(stats.dropped_alpha, 0u);
+  EXPECT_EQ(stats.isolated_nodes, 0u);
+  // The boundary is the surface of the box: its triangles' areas sum to the box's area.
+  double area = 0.0;
+  for (const auto& f : mesh.boundary.nodes)
+    area += 0.5 * solver::norm(solver::cross(solver::sub(mesh.nodes.x[f[1]], mesh.nodes.x[f[0]]),
+                                             solver::sub(mesh.nodes.x[f[2]], mesh.nodes.x[f[0]])));
+  EXPECT_NEAR(area, 2 * (0.6 * 0.6 + 2 * 0.6 * 1.2), 1e-12);
+  // Outward orientation: the divergence theorem with x gives 3 V = sum over faces of x.n dA.
+  double flux = 0.0;
+  for (const auto& f : mesh.boundary.nodes) {
+    const auto& a = mesh.nodes.x[f[0]];
+    flux += solver::dot(a, solver::cross(solver::sub(mesh.nodes.x[f[1]], a), solver::sub(mesh.nodes.x[f[2]], a))) / 2.0;
+  }
+  EXPECT_NEAR(flux, 3.0 * 0.6 * 0.6 * 1.2, 1e-12);
+}
+
+TEST(Remesh, ANodeFlyingAwayBecomesIsolated) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1;
+  add_lattice<2>(mesh, {0, 0}, {10, 10}, h, h);
+  const std::size_t flying = mesh.nodes.size();
+  add_node<2>(mesh, {0.5, 1.0 + 5 * h}, NodeKind::fluid, h);  // a drop 5 h above the surface
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_EQ(stats.isolated_nodes, 1u);
+  EXPECT_EQ(mesh.nodes.isolated[flying], 1);
+  EXPECT_NEAR(solver::total_measure(mesh), 1.0, 1e-12) << "no element reaches out to the drop";
+  for (std::size_t i = 0; i < flying; ++i) ASSERT_EQ(mesh.nodes.isolated[i], 0) << i;
+}
+
+TEST(Remesh, ElementsBetweenTwoSeparatedBlobsAreRemoved) {
+  auto mesh = empty_mesh<3>();
+  const double h = 0.1;
+  add_lattice<3>(mesh, {0, 0, 0}, {4, 4, 4}, h, h);
+  const std::size_t first_blob = mesh.nodes.size();
+  add_lattice<3>(mesh, {0.4 + 3 * h, 0.05, 0.1}, {4, 4, 4}, h, h);  // 3 h apart, shifted
+  solver::remesh(mesh, filter_only());
+  EXPECT_NEAR(solver::total_measure(mesh), 2 * 0.4 * 0.4 * 0.4, 1e-12);
+  for (const auto& element : mesh.elements.nodes) {
+    const auto in_first = std::count_if(element.begin(), element.end(), [&](int i) { return std::size_t(i) < first_blob; });
+    EXPECT_TRUE(in_first == 0 || in_first == 4) << "an element bridges the gap";
+  }
+}
+
+TEST(Remesh, ElementsOfRigidNodesOnlyAreDropped) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 2; ++j) add_node<2>(mesh, {i * h, j * h}, NodeKind::rigid_noslip, h);  // a thick floor
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_EQ(stats.elements, 0u);
+  EXPECT_EQ(stats.dropped_rigid, stats.delaunay_cells);
+  EXPECT_EQ(stats.isolated_nodes, 0u) << "rigid nodes never fly";
+}
+
+// A column of water against a rigid left wall, on a rigid floor that reaches beyond it.
+TEST(Remesh, FreeSurfaceOnTheTopAndFreeSideNotOnTheWalls) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1;
+  const int nx = 5, ny = 8;
+  for (int i = 0; i <= nx + 4; ++i) add_node<2>(mesh, {i * h, 0}, NodeKind::rigid_noslip, h);  // floor
+  for (int j = 1; j <= ny + 2; ++j) add_node<2>(mesh, {0, j * h}, NodeKind::rigid_noslip, h);  // wall
+  const std::size_t first_fluid = mesh.nodes.size();
+  for (int i = 1; i <= nx; ++i)
+    for (int j = 1; j <= ny; ++j) add_node<2>(mesh, {i * h, j * h}, NodeKind::fluid, h);
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_EQ(stats.isolated_nodes, 0u);
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
+    const auto& x = mesh.nodes.x[i];
+    const bool top = std::abs(x[1] - ny * h) < 1e-9, free_side = std::abs(x[0] - nx * h) < 1e-9;
+    if (i < first_fluid) {
+      EXPECT_EQ(mesh.nodes.free_surface[i], 0) << "rigid node " << i;
+    } else {
+      EXPECT_EQ(mesh.nodes.free_surface[i], top || free_side ? 1 : 0) << "fluid node at " << x[0] << ", " << x[1];
+    }
+  }
+  // Faces along the wall and the floor are boundary faces, but not free surface.
+  for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
+    const auto& face = mesh.boundary.nodes[f];
+    const bool rigid = std::size_t(face[0]) < first_fluid && std::size_t(face[1]) < first_fluid;
+    EXPECT_EQ(mesh.boundary.free_surface[f], rigid ? 0 : 1);
+  }
+  // Area: the column [0, nx h] x [0, ny h], plus the wedge PFEM adds where the free side meets
+  // the floor (the triangle floor-floor-fluid of area h^2/2), minus possibly the corner
+  // triangle at the wall foot when Delaunay picks the diagonal that makes it all-rigid.
+  const double column = nx * h * ny * h;
+  const double area = solver::total_measure(mesh);
+  EXPECT_GE(area, column - 1e-12);
+  EXPECT_LE(area, column + 0.5 * h * h + 1e-12);
+}
+
+TEST(Remesh, MixedElementsTakeTheMajorityMaterial) {
+  auto mesh = empty_mesh<2>();
+  add_node<2>(mesh, {0, 0}, NodeKind::fluid, 1.0);
+  add_node<2>(mesh, {1, 0}, NodeKind::fluid, 1.0);
+  add_node<2>(mesh, {0, 1}, NodeKind::fluid, 1.0);
+  mesh.nodes.material = {1, 1, 0};
+  solver::remesh(mesh, filter_only());
+  ASSERT_EQ(mesh.elements.size(), 1u);
+  EXPECT_EQ(mesh.elements.material[0], 1);
+  mesh.nodes.material = {1, 0, 0};
+  mesh.nodes.kind[2] = NodeKind::rigid_noslip;  // a tie 1-1 between fluid nodes: lowest index
+  mesh.nodes.material[2] = -1;
+  solver::remesh(mesh, filter_only());
+  EXPECT_EQ(mesh.elements.material[0], 0);
+}
+
+ParticleMesh<3> perturbed_cube(unsigned seed, int n) {
+  auto mesh = empty_mesh<3>();
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  const double h = 1.0 / n;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j)
+      for (int k = 0; k <= n; ++k) {
+        const bool wall = i == 0 || j == 0 || k == 0 || i == n || j == n;
+        Vec<3> x{i * h, j * h, k * h};
+        if (!wall)
+          for (auto& c : x) c += jitter(random) * h;
+        add_node<3>(mesh, x, wall ? NodeKind::rigid_noslip : NodeKind::fluid, h, {x[2], 0, -x[0]}, x[2]);
+      }
+  return mesh;
+}
+
+TEST(Remesh, TwoRunsGiveIdenticalMeshes) {
+  auto a = perturbed_cube(7, 12), b = perturbed_cube(7, 12);
+  solver::remesh(a, solver::RemeshSettings{});
+  solver::remesh(b, solver::RemeshSettings{});
+  EXPECT_EQ(a.elements.nodes, b.elements.nodes);
+  EXPECT_EQ(a.elements.material, b.elements.material);
+  EXPECT_EQ(a.boundary.nodes, b.boundary.nodes);
+  EXPECT_EQ(a.nodes.x, b.nodes.x);
+  EXPECT_EQ(a.nodes.free_surface, b.nodes.free_surface);
+  EXPECT_GT(a.elements.size(), 1000u);
+}
+
+TEST(Remesh, InteriorNodesTooCloseAreRemovedWithoutChangingTheVolume) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1;
+  add_lattice<2>(mesh, {0, 0}, {10, 10}, h, h);
+  const std::size_t lattice = mesh.nodes.size();
+  add_node<2>(mesh, {0.5 + 0.02, 0.5 + 0.01}, NodeKind::fluid, h);  // interior, 0.22 h from a node
+  add_node<2>(mesh, {0.5 + 0.02, 1.0}, NodeKind::fluid, h);         // on the surface, 0.2 h from (0.5, 1)
+  const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
+  // The interior pair loses its higher index (the added node); the pair on the surface keeps
+  // both, since removing either would move the boundary.
+  EXPECT_EQ(stats.nodes_removed, 1u);
+  EXPECT_EQ(stats.nodes_inserted, 0u);
+  EXPECT_EQ(mesh.nodes.size(), lattice + 1);
+  EXPECT_EQ(mesh.nodes.x[lattice], (Vec<2>{0.52, 1.0})) << "the surviving added node is the one on the surface";
+  EXPECT_EQ(mesh.nodes.free_surface[lattice], 1);
+  EXPECT_NEAR(solver::total_measure(mesh), 1.0, 1e-12);
+}
+
+TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
+  auto mesh = empty_mesh<2>();
+  const double h = 0.1, spacing = 1.6 * h;  // the nodes spread to 1.6 h: elements too large
+  add_lattice<2>(mesh, {0, 0}, {5, 5}, spacing, h);
+  // A linear field, which P1 interpolation must reproduce exactly at the inserted nodes.
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
+    const auto& x = mesh.nodes.x[i];
+    mesh.nodes.v[i] = {x[0], 2 * x[1]};
+    mesh.nodes.p[i] = 3 * x[0] - x[1];
+  }
+  const std::size_t before = mesh.nodes.size();
+  const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
+  EXPECT_EQ(stats.nodes_inserted, 2u * 5u * 5u) << "one node in each of the 50 triangles";
+  ASSERT_EQ(mesh.nodes.size(), before + stats.nodes_inserted);
+  for (std::size_t i = before; i < mesh.nodes.size(); ++i) {
+    const auto& x = mesh.nodes.x[i];
+    EXPECT_NEAR(mesh.nodes.v[i][0], x[0], 1e-14);
+    EXPECT_NEAR(mesh.nodes.v[i][1], 2 * x[1], 1e-14);
+    EXPECT_NEAR(mesh.nodes.p[i], 3 * x[0] - x[1], 1e-14);
+    EXPECT_EQ(mesh.nodes.kind[i], NodeKind::fluid);
+    EXPECT_EQ(mesh.nodes.material[i], 0);
+    EXPECT_NEAR(mesh.nodes.h[i], h, 1e-15);
+  }
+  EXPECT_NEAR(solver::total_measure(mesh), std::pow(5 * spacing, 2), 1e-12) << "insertion keeps the domain";
+  EXPECT_EQ(stats.isolated_nodes, 0u);
+}
+
+}  // namespace
+}  // namespace slidewave

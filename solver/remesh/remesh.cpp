@@ -113,24 +113,84 @@ double mean_h(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& 
   return s / (Dim + 1);
 }
 
+template <int Dim>
+Vec<Dim> centroid(const std::array<Vec<Dim>, Dim + 1>& p) {
+  Vec<Dim> c{};
+  for (const auto& x : p) c = add(c, scale(x, 1.0 / (Dim + 1)));
+  return c;
+}
+
+// Whether a simplex of rigid nodes lies on the fluid side of the walls its nodes are on:
+// its centroid is behind every node's outward normal. A node without a normal (a wall
+// made of loose nodes) answers no.
+template <int Dim>
+bool inside_walls(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, const std::array<Vec<Dim>, Dim + 1>& p) {
+  const Vec<Dim> c = centroid<Dim>(p);
+  for (int k = 0; k <= Dim; ++k) {
+    const auto& n = nodes.normal[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+    if (dot(n, n) == 0.0 || dot(sub(c, p[static_cast<std::size_t>(k)]), n) >= 0.0) return false;
+  }
+  return true;
+}
+
+// Cell status during filtering, in the cell info; then the element index (or no_index).
+constexpr std::int32_t status_fluid = 0;          // kept: has a fluid node, passes alpha
+constexpr std::int32_t status_wall_wedge = -2;    // rigid-only, inside the walls, passes alpha
+constexpr std::int32_t status_wedge_kept = -3;    // minus the layer: such a wedge reached from fluid cells
+constexpr int wedge_layers = 3;  // enough for a 4-element-wide box (measured: 2 layers leave 0.2% dry)
+
 // The alpha-shape and rigid filters: the cell info becomes the element index (-1: dropped).
+//
+// Simplices made only of rigid nodes are walls and are dropped, with one exception: the
+// wedge that Delaunay puts where two walls meet (the edges of a box, the foot of a dam on
+// the terrain) lies inside the fluid domain, and dropping it under water would remove a
+// strip of water volume along every such edge (8.3% of a 4-element-wide gmsh cube, see
+// tests/unit/mesh). Such a simplex is kept when it passes the alpha test, lies on the fluid
+// side of its nodes' wall normals, and is connected to a kept simplex that has a fluid node
+// through at most wedge_layers such wedges: wetted wall corners are water, dry ones are not.
 template <int Dim>
 void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, double alpha, RemeshStats& stats) {
-  std::int32_t next = 0;
   stats.dropped_alpha = stats.dropped_rigid = 0;
   for (auto c : Cgal<Dim>::cells(t)) {
     const auto ids = cell_nodes<Dim>(c);
-    c->info() = no_index;
+    const auto p = positions(nodes, ids);
     const bool all_rigid = std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
-    if (all_rigid) {
-      ++stats.dropped_rigid;
-      continue;
+    const bool alpha_ok = circumradius<Dim>(p) <= alpha * mean_h(nodes, ids);
+    if (all_rigid) c->info() = alpha_ok && inside_walls<Dim>(nodes, ids, p) ? status_wall_wedge : no_index;
+    else c->info() = alpha_ok ? status_fluid : no_index;
+    if (!alpha_ok && !all_rigid) ++stats.dropped_alpha;
+  }
+  // Wedges are kept layer by layer from the fluid cells, so a wedge reached in layer l has a
+  // path of at most l wedges to the water. Statuses of layer l: status_wedge_kept - l.
+  const auto kept_before = [](std::int32_t status, int layer) {
+    return status == status_fluid || (status <= status_wedge_kept - 1 && status > status_wedge_kept - layer);
+  };
+  for (int layer = 1; layer <= wedge_layers; ++layer) {
+    bool grew = false;
+    for (auto c : Cgal<Dim>::cells(t)) {
+      if (c->info() != status_wall_wedge) continue;
+      for (int k = 0; k <= Dim; ++k) {
+        const auto nb = c->neighbor(k);
+        if (!t.is_infinite(nb) && kept_before(nb->info(), layer)) {
+          c->info() = status_wedge_kept - layer;
+          grew = true;
+          break;
+        }
+      }
     }
-    if (circumradius<Dim>(positions(nodes, ids)) > alpha * mean_h(nodes, ids)) {
-      ++stats.dropped_alpha;
-      continue;
+    if (!grew) break;
+  }
+  std::int32_t next = 0;
+  for (auto c : Cgal<Dim>::cells(t)) {
+    const std::int32_t status = c->info();
+    if (status == status_fluid || status < status_wedge_kept) {
+      c->info() = next++;
+    } else {
+      const auto ids = cell_nodes<Dim>(c);
+      if (std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
+        ++stats.dropped_rigid;
+      c->info() = no_index;
     }
-    c->info() = next++;
   }
   stats.elements = static_cast<std::size_t>(next);
   stats.delaunay_cells = Cgal<Dim>::cell_count(t);
@@ -195,7 +255,12 @@ void extract(const Triangulation<Dim>& t, ParticleMesh<Dim>& mesh, RemeshStats& 
     if (c->info() == no_index) continue;
     const auto ids = cell_nodes<Dim>(c);
     elements.nodes.push_back(ids);
-    elements.material.push_back(element_material(nodes, ids));
+    std::int32_t material = element_material(nodes, ids);
+    for (int k = 0; k <= Dim && material == no_index; ++k) {  // a wall wedge: its wet neighbour's
+      const auto nb = c->neighbor(k);
+      if (!t.is_infinite(nb) && nb->info() != no_index) material = element_material(nodes, cell_nodes<Dim>(nb));
+    }
+    elements.material.push_back(material);
     for (const auto i : ids) in_element[static_cast<std::size_t>(i)] = 1;
     for (int k = 0; k <= Dim; ++k) {
       const auto neighbour = c->neighbor(k);

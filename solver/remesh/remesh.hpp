@@ -6,7 +6,8 @@
 // a simplex whose circumradius R exceeds alpha times the mean mesh size h of its nodes spans
 // a gap between nodes that are not neighbours in the continuum (a splash, the air above a
 // wave, the space between two blobs) and is dropped. Simplices made only of rigid nodes are
-// walls, not fluid, and are dropped too. The faces of the kept mesh that belong to a single
+// walls, not fluid, and are dropped too, except the wedges where two walls meet under water
+// (see filter_cells in remesh.cpp: they hold water, and dropping them loses volume). The faces of the kept mesh that belong to a single
 // kept simplex are its boundary; those with at least one non-rigid node are free surface.
 // Fluid nodes left in no simplex are isolated: the scheme moves them ballistically.
 //
@@ -27,7 +28,8 @@
 //
 // Element material for mixed water/slide simplices: the majority material of the simplex's
 // fluid nodes; a tie goes to the lowest material index (the first in the material table).
-// Rigid nodes do not vote.
+// Rigid nodes do not vote. A kept wall wedge (no fluid node) takes the material of a
+// neighbouring kept simplex.
 //
 // Orientation: elements are positively oriented (counter-clockwise triangles, tetrahedra with
 // positive volume); boundary faces are oriented with the outward normal (2D: edge a->b has

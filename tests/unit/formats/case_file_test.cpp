@@ -270,6 +270,20 @@ TEST(CaseFile, AbsolutePathsAndASlideThicknessAreAccepted) {
   EXPECT_EQ(c.terrain->dem, folder.path() / "elsewhere/inputs/dem.tif");
 }
 
+TEST(CaseFile, WindowsLineEndingsAndAByteOrderMarkAreAccepted) {
+  // Case files written with Notepad on the analyst's Windows machine.
+  TestFolder folder;
+  write_inputs(folder);
+  std::string text;
+  for (char c : std::string_view("[case]\nname = \"crlf\"\n[geometry]\ngeo = \"inputs/flume.geo\"\n"
+                                 "[materials.water]\nmodel = \"newtonian\"\ndensity = 1000\nviscosity = 0.001\n"
+                                 "[parts.water]\nmaterial = \"water\"\n[solver]\nend_time = 1\n"))
+    text += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const CaseConfig c = load_case(folder.write("case.toml", "\xEF\xBB\xBF" + text));
+  EXPECT_EQ(c.info.name, "crlf");
+  EXPECT_DOUBLE_EQ(c.solver.end_time, 1.0);
+}
+
 std::vector<Diagnostic> problems_of(const std::filesystem::path& file) {
   try {
     load_case(file);

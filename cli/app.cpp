@@ -1,5 +1,7 @@
 #include "cli/app.hpp"
 
+#include <unistd.h>
+
 #include <optional>
 #include <string>
 
@@ -69,7 +71,10 @@ spdlog::level::level_enum log_level_of(const CommonFlags& flags) {
 // One logger to stderr (stdout stays for results: `info --json`, `validate`'s verdict).
 void set_up_logging(spdlog::level::level_enum level) {
   auto logger = spdlog::stderr_color_mt("slidewave");
-  logger->set_pattern("%^%l%$: %v");
+  // On a terminal, a message may come while a progress bar is drawn: "\r\033[K" first
+  // clears the bar's line, the message takes it, and the bar redraws below on its next update.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  logger->set_pattern(terminal ? "\r\033[K%^%l%$: %v" : "%l: %v");
   logger->set_level(level);
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
@@ -185,6 +190,10 @@ int run_command_line(int argc, char** argv) {
     return report(e);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
+    return exit_code::failure;
+  } catch (...) {
+    // A library threw something that is not a std::exception: still a runtime failure.
+    spdlog::error("unexpected error (a non-standard exception)");
     return exit_code::failure;
   }
   return exit_code::usage;

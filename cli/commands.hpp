@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "formats/atomic_file.hpp"
 #include "formats/case_config.hpp"
 #include "formats/errors.hpp"
 
@@ -21,6 +22,11 @@ struct GlobalOptions {
   ProgressMode progress = ProgressMode::automatic;
   bool overwrite = false;  // allow replacing existing outputs (formats::atomic_write)
 };
+
+// What --overwrite means for formats::atomic_write and formats::check_writable.
+inline formats::Overwrite overwrite_policy(const GlobalOptions& options) {
+  return options.overwrite ? formats::Overwrite::allow : formats::Overwrite::forbid;
+}
 
 // Options of `slidewave run` only.
 struct RunOptions {

@@ -14,6 +14,10 @@ int cmd_validate(const std::filesystem::path& case_file, bool quiet) {
   std::vector<formats::Diagnostic> problems;
   try {
     const formats::CaseConfig config = formats::load_case(case_file);
+    spdlog::info("{}: case file read ({} material{}, {} part{}); checking the input data", case_file.string(),
+                 config.materials.size(), config.materials.size() == 1 ? "" : "s", config.parts.size(),
+                 config.parts.size() == 1 ? "" : "s");
+    spdlog::debug("case folder: {}", config.case_dir.string());
     // The data checks need a readable case: they run only when the case file itself is valid.
     problems = check_inputs(config);
   } catch (const formats::InputError& e) {

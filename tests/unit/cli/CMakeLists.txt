@@ -80,3 +80,10 @@ slidewave_cli_test(cli.common_options_before_subcommand 0 ${here}
   ARGS -vv --progress=never validate good_cases/nested/deeper/case.toml EXPECT "valid")
 slidewave_cli_test(cli.common_options_after_subcommand 0 ${here}
   ARGS validate --log-level=debug --overwrite good_cases/nested/deeper/case.toml EXPECT "valid")
+# Quiet by default like the GDAL utilities: -v adds information, -vv debugging.
+slidewave_cli_test(cli.default_log_is_warnings_only 0 ${here}
+  ARGS validate good_cases/nested/deeper/case.toml EXPECT "valid" REJECT "info:" "debug:")
+slidewave_cli_test(cli.verbose_adds_information 0 ${here}
+  ARGS -v validate good_cases/nested/deeper/case.toml EXPECT "info: good_cases" REJECT "debug:")
+slidewave_cli_test(cli.very_verbose_adds_debugging 0 ${here}
+  ARGS validate -vv good_cases/nested/deeper/case.toml EXPECT "info: good_cases" "debug: case folder")

@@ -36,7 +36,9 @@ class ProgressReporter {
   ~ProgressReporter();
   ProgressReporter(const ProgressReporter&) = delete;
   ProgressReporter& operator=(const ProgressReporter&) = delete;
-  ProgressReporter(ProgressReporter&&) = default;
+  // Not movable either: callback() hands out `this`. on_stderr() relies on guaranteed elision.
+  ProgressReporter(ProgressReporter&&) = delete;
+  ProgressReporter& operator=(ProgressReporter&&) = delete;
 
   // fraction in [0, 1] (clamped); status is shown as is. Cheap when nothing is due.
   void update(double fraction, std::string_view status);

@@ -184,6 +184,8 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
     const double length = norm(normal[n]);
     nodes.normal.push_back(rigid && length > 0.0 ? scale(normal[n], 1.0 / length) : Vec<Dim>{});
     nodes.h.push_back(0.0);
+    nodes.a.push_back(Vec<Dim>{});  // the scheme sets the initial acceleration (gravity)
+    nodes.p_rate.push_back(0.0);
   }
 
   // Mesh size: mean length of the distinct edges of the msh elements (volumes and rigid

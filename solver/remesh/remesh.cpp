@@ -313,16 +313,24 @@ std::vector<std::int32_t> compact_nodes(Nodes<Dim>& nodes, const std::vector<cha
   move_all(nodes.free_surface, added.free_surface);
   move_all(nodes.isolated, added.isolated);
   move_all(nodes.h, added.h);
+  // Time-integration history of the scheme: present once the time loop has started.
+  if (!nodes.a.empty()) move_all(nodes.a, added.a);
+  if (!nodes.p_rate.empty()) move_all(nodes.p_rate, added.p_rate);
   return new_index;
 }
 
 template <int Dim>
 void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, std::int32_t material) {
   constexpr double w = 1.0 / (Dim + 1);
-  Vec<Dim> x{}, v{}, v_old{}, x_old{};
-  double p = 0.0, p_old = 0.0, h = 0.0;
+  Vec<Dim> x{}, v{}, v_old{}, x_old{}, a{};
+  double p = 0.0, p_old = 0.0, h = 0.0, p_rate = 0.0;
+  const bool history = !nodes.a.empty();
   for (const auto id : ids) {
     const auto i = static_cast<std::size_t>(id);
+    if (history) {
+      a = add(a, scale(nodes.a[i], w));
+      p_rate += w * nodes.p_rate[i];
+    }
     x = add(x, scale(nodes.x[i], w));
     x_old = add(x_old, scale(nodes.x_old[i], w));
     v = add(v, scale(nodes.v[i], w));
@@ -344,6 +352,10 @@ void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::ar
   added.free_surface.push_back(0);
   added.isolated.push_back(0);
   added.h.push_back(h);
+  if (history) {
+    added.a.push_back(a);
+    added.p_rate.push_back(p_rate);
+  }
 }
 
 // Node removal and insertion on the filtered triangulation (see remesh.hpp). Updates the

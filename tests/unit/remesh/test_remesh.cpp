@@ -33,6 +33,8 @@ void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, double 
   n.free_surface.push_back(0);
   n.isolated.push_back(0);
   n.h.push_back(h);
+  n.a.push_back({});
+  n.p_rate.push_back(0.0);
 }
 
 template <int Dim>
@@ -234,6 +236,9 @@ TEST(Remesh, InteriorNodesTooCloseAreRemovedWithoutChangingTheVolume) {
   EXPECT_EQ(stats.nodes_removed, 1u);
   EXPECT_EQ(stats.nodes_inserted, 0u);
   EXPECT_EQ(mesh.nodes.size(), lattice + 1);
+  EXPECT_EQ(mesh.nodes.a.size(), lattice + 1) << "every node array is compacted";
+  EXPECT_EQ(mesh.nodes.p_rate.size(), lattice + 1);
+  EXPECT_EQ(mesh.nodes.h.size(), lattice + 1);
   EXPECT_EQ(mesh.nodes.x[lattice], (Vec<2>{0.52, 1.0})) << "the surviving added node is the one on the surface";
   EXPECT_EQ(mesh.nodes.free_surface[lattice], 1);
   EXPECT_NEAR(solver::total_measure(mesh), 1.0, 1e-12);
@@ -248,6 +253,8 @@ TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
     const auto& x = mesh.nodes.x[i];
     mesh.nodes.v[i] = {x[0], 2 * x[1]};
     mesh.nodes.p[i] = 3 * x[0] - x[1];
+    mesh.nodes.a[i] = {-x[1], 0.5};
+    mesh.nodes.p_rate[i] = x[0] * 7;
   }
   const std::size_t before = mesh.nodes.size();
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
@@ -258,6 +265,8 @@ TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
     EXPECT_NEAR(mesh.nodes.v[i][0], x[0], 1e-14);
     EXPECT_NEAR(mesh.nodes.v[i][1], 2 * x[1], 1e-14);
     EXPECT_NEAR(mesh.nodes.p[i], 3 * x[0] - x[1], 1e-14);
+    EXPECT_NEAR(mesh.nodes.a[i][0], -x[1], 1e-14);
+    EXPECT_NEAR(mesh.nodes.p_rate[i], 7 * x[0], 1e-13);
     EXPECT_EQ(mesh.nodes.kind[i], NodeKind::fluid);
     EXPECT_EQ(mesh.nodes.material[i], 0);
     EXPECT_NEAR(mesh.nodes.h[i], h, 1e-15);

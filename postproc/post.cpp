@@ -1,0 +1,115 @@
+#include "postproc/post.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+#include "formats/atomic_file.hpp"
+#include "formats/errors.hpp"
+#include "postproc/csv_series.hpp"
+#include "postproc/maps.hpp"
+#include "postproc/netcdf_outputs.hpp"
+#include "postproc/plots.hpp"
+#include "postproc/run_setup.hpp"
+#include "postproc/runup_line.hpp"
+#include "postproc/series.hpp"
+#include "solver/monitors/envelope_file.hpp"
+#include "solver/monitors/monitor_table.hpp"
+
+namespace slidewave::postproc {
+
+namespace fs = std::filesystem;
+using formats::Diagnostic;
+using formats::InputError;
+
+namespace {
+
+struct Paths {
+  fs::path georef, monitors, envelopes, out;
+};
+
+Paths paths_of(const formats::CaseConfig& config) {
+  const fs::path dir = config.case_dir;
+  return {dir / "build" / "georef.json", dir / "run" / "monitors.h5", dir / "run" / "envelopes.h5", dir / "out"};
+}
+
+}  // namespace
+
+std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOptions& options) {
+  const Paths paths = paths_of(config);
+  const auto overwrite = options.overwrite ? formats::Overwrite::allow : formats::Overwrite::forbid;
+
+  // Everything that can be wrong with the inputs is checked before the first file is written.
+  std::optional<Georef> georef;
+  if (config.terrain || fs::exists(paths.georef)) georef = read_georef(paths.georef);
+  if (!fs::exists(paths.monitors))
+    throw InputError(Diagnostic{paths.monitors, 0, "", "missing: run `slidewave run` first"});
+  const bool maps = fs::exists(paths.envelopes);
+  if (maps && !georef)
+    throw InputError(Diagnostic{paths.georef, 0, "", "missing: the maps need the georeference of `slidewave prep`"});
+  std::vector<Diagnostic> problems = check_monitor_inputs(config, georef);
+  const std::string crs = georef ? georef->crs_wkt : std::string();
+  const auto resolved = resolve_sections(config, crs, problems);
+  if (!problems.empty()) throw InputError(problems);
+
+  std::string python;
+  if (options.plots) {
+    std::string why;
+    const auto found = find_plot_python(why);
+    if (!found) throw std::runtime_error("post: cannot draw the plots: " + why);
+    python = *found;
+  }
+
+  static const char* kMapNames[] = {"eta_max", "h_max", "speed_max", "arrival_time",
+                                    "slide_h_max", "deposit_thickness", "bed_change"};
+  std::vector<fs::path> targets{paths.out / "sections.nc", paths.out / "probes.nc", paths.out / "sections.csv",
+                                paths.out / "probes.csv"};
+  if (maps) {
+    for (const char* name : kMapNames) targets.push_back(paths.out / "maps" / (std::string(name) + ".tif"));
+    targets.push_back(paths.out / "runup_line.geojson");
+    targets.push_back(paths.out / "maxima.nc");
+  }
+  formats::check_writable(targets, overwrite);
+
+  // Time series.
+  const auto table = solver::monitors::MonitorTable::read(paths.monitors);
+  const Series series = group_series(table);
+  std::vector<SectionGeometry> sections;
+  for (const auto& s : resolved) sections.push_back({s.name, s.line});
+  std::vector<ProbeLocation> probes;
+  for (const auto& p : config.probes) probes.push_back({p.name, p.x, p.y, p.z});
+  std::vector<fs::path> written;
+  auto write = [&](const fs::path& target, auto&& writer) {
+    formats::atomic_write(target, overwrite, writer);
+    written.push_back(target);
+    spdlog::info("post: wrote {}", target.string());
+  };
+  write(paths.out / "sections.nc", [&](const fs::path& tmp) { write_sections_nc(tmp, series, sections, crs); });
+  write(paths.out / "probes.nc", [&](const fs::path& tmp) { write_probes_nc(tmp, series, probes, crs); });
+  formats::atomic_write_text(paths.out / "sections.csv", series_csv(series, {"section"}), overwrite);
+  written.push_back(paths.out / "sections.csv");
+  formats::atomic_write_text(paths.out / "probes.csv", series_csv(series, {"probe", "gauge"}), overwrite);
+  written.push_back(paths.out / "probes.csv");
+
+  // Maps (3D terrain cases).
+  if (maps) {
+    const auto envelopes = solver::monitors::read_envelopes(paths.envelopes);
+    for (const auto& layer : map_layers(envelopes))
+      write(paths.out / "maps" / (layer.name + ".tif"),
+            [&](const fs::path& tmp) { write_geotiff(tmp, envelopes.grid, *georef, layer); });
+    write(paths.out / "runup_line.geojson",
+          [&](const fs::path& tmp) { write_runup_geojson(tmp, envelopes, *georef); });
+    write(paths.out / "maxima.nc", [&](const fs::path& tmp) { write_maxima_nc(tmp, envelopes, *georef); });
+  }
+
+  if (options.plots) {
+    std::optional<fs::path> dem;
+    if (config.terrain) dem = config.terrain->dem;
+    draw_plots(python, paths.out, dem);
+    for (const auto& entry : fs::directory_iterator(paths.out / "plots"))
+      if (entry.path().extension() == ".png") written.push_back(entry.path());
+  }
+  return written;
+}
+
+}  // namespace slidewave::postproc

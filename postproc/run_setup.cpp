@@ -1,0 +1,188 @@
+#include "postproc/run_setup.hpp"
+
+#include <fmt/format.h>
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include <cmath>
+#include <memory>
+
+#include "postproc/gdal_handles.hpp"
+#include "postproc/raster_sampler.hpp"
+
+namespace slidewave::postproc {
+
+namespace mon = solver::monitors;
+using formats::Diagnostic;
+
+namespace {
+
+// The area the run covers in CRS units: the AOI, or the DEM extent without one.
+std::array<double, 4> domain_of(const formats::CaseConfig& config, const Georef& georef) {
+  const auto& gt = georef.dem_geotransform;
+  std::array<double, 4> dem{gt[0], gt[3] + georef.dem_ny * gt[5], gt[0] + georef.dem_nx * gt[1], gt[3]};
+  std::array<double, 4> aoi = config.terrain ? config.terrain->aoi : georef.aoi;
+  if (aoi[2] <= aoi[0] || aoi[3] <= aoi[1]) return dem;
+  return {std::max(aoi[0], dem[0]), std::max(aoi[1], dem[1]), std::min(aoi[2], dem[2]), std::min(aoi[3], dem[3])};
+}
+
+bool inside(const std::array<double, 4>& box, double x, double y) {
+  return x >= box[0] && x <= box[2] && y >= box[1] && y <= box[3];
+}
+
+std::string point_text(double x, double y) { return fmt::format("({:.2f}, {:.2f})", x, y); }
+
+}  // namespace
+
+mon::OutputGrid make_output_grid(const formats::CaseConfig& config, const Georef& georef) {
+  if (!config.terrain) throw std::invalid_argument("the output raster needs a [terrain] case");
+  const RasterSampler dem(config.terrain->dem);
+  std::optional<RasterSampler> failure;
+  if (config.terrain->failure_surface) failure.emplace(*config.terrain->failure_surface);
+  const auto& gt = dem.geotransform();
+  const double dem_dx = gt[1], dem_dy = -gt[5];
+  const double r = config.output.raster_resolution > 0.0 ? config.output.raster_resolution : dem_dx;
+  const std::array<double, 4> box = domain_of(config, georef);
+  // Snap the north-west corner outwards onto DEM cell corners, then cover the box.
+  const double west = gt[0] + std::floor((box[0] - gt[0]) / dem_dx + 1e-9) * dem_dx;
+  const double north = gt[3] - std::floor((gt[3] - box[3]) / dem_dy + 1e-9) * dem_dy;
+  mon::OutputGrid grid;
+  grid.cell_size = r;
+  grid.nx = std::max(1, static_cast<int>(std::ceil((box[2] - west) / r - 1e-9)));
+  grid.ny = std::max(1, static_cast<int>(std::ceil((north - box[1]) / r - 1e-9)));
+  grid.west = west - georef.origin[0];
+  grid.north = north - georef.origin[1];
+  grid.bed.resize(grid.cell_count());
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const double x = west + (i + 0.5) * r, y = north - (j + 0.5) * r;
+      double z = dem.at(x, y);
+      if (failure) z = std::fmin(z, failure->at(x, y));  // fmin: a NaN failure surface keeps the DEM
+      grid.bed[grid.index(i, j)] = z - georef.origin_z;
+    }
+  return grid;
+}
+
+std::vector<ResolvedSection> resolve_sections(const formats::CaseConfig& config, const std::string& crs_wkt,
+                                              std::vector<Diagnostic>& problems) {
+  std::vector<ResolvedSection> out;
+  OGRSpatialReference case_crs;
+  const bool have_case_crs = !crs_wkt.empty() && case_crs.importFromWkt(crs_wkt.c_str()) == OGRERR_NONE;
+  for (std::size_t k = 0; k < config.sections.size(); ++k) {
+    const auto& s = config.sections[k];
+    const std::string key = "sections[" + std::to_string(k) + "] (" + s.name + ")";
+    if (!s.file) {
+      out.push_back({s.name, s.line});
+      continue;
+    }
+    GDALAllRegister();
+    DatasetPtr ds(GDALDataset::Open(s.file->c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+    if (!ds) {
+      problems.push_back({*s.file, 0, key + ".file", "OGR cannot open this vector file"});
+      continue;
+    }
+    OGRLayer* layer = s.layer.empty() ? ds->GetLayer(0) : ds->GetLayerByName(s.layer.c_str());
+    if (!layer) {
+      problems.push_back({*s.file, 0, key + ".layer", "no layer '" + s.layer + "'"});
+      continue;
+    }
+    const OGRSpatialReference* layer_crs = layer->GetSpatialRef();
+    if (have_case_crs && (!layer_crs || !layer_crs->IsSame(&case_crs))) {
+      const char* name = layer_crs ? layer_crs->GetName() : nullptr;
+      problems.push_back({*s.file, 0, key + ".file",
+                          std::string("CRS ") + (name ? name : "(none)") + " differs from the DEM's CRS " +
+                              (case_crs.GetName() ? case_crs.GetName() : "") + ": reproject the section line"});
+      continue;
+    }
+    ResolvedSection section{s.name, {}};
+    for (auto& feature : *layer) {
+      const OGRGeometry* geometry = feature->GetGeometryRef();
+      if (!geometry) continue;
+      const auto type = wkbFlatten(geometry->getGeometryType());
+      if (type == wkbLineString) {
+        for (const auto& p : *geometry->toLineString()) section.line.push_back({p.getX(), p.getY()});
+      } else if (type == wkbMultiLineString && !geometry->toMultiLineString()->IsEmpty()) {
+        for (const auto& p : *geometry->toMultiLineString()->getGeometryRef(0)) section.line.push_back({p.getX(), p.getY()});
+      }
+      if (!section.line.empty()) break;  // the first line feature
+    }
+    if (section.line.size() < 2)
+      problems.push_back({*s.file, 0, key + ".file", "no line feature with two points or more"});
+    else
+      out.push_back(std::move(section));
+  }
+  return out;
+}
+
+std::vector<mon::MaterialRole> material_roles(const formats::CaseConfig& config,
+                                              const std::vector<std::string>& material_names) {
+  std::vector<mon::MaterialRole> roles;
+  for (const auto& name : material_names) {
+    const auto it = config.materials.find(name);
+    if (it == config.materials.end()) roles.push_back(mon::MaterialRole::other);
+    else if (it->second.model == formats::MaterialModel::newtonian) roles.push_back(mon::MaterialRole::water);
+    else roles.push_back(mon::MaterialRole::slide);
+  }
+  return roles;
+}
+
+mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std::vector<std::string>& material_names,
+                                   const std::optional<Georef>& georef, int dimension) {
+  mon::MonitorSpec spec;
+  spec.roles = material_roles(config, material_names);
+  spec.wet_threshold = config.output.wet_threshold;
+  const double ox = georef ? georef->origin[0] : 0.0, oy = georef ? georef->origin[1] : 0.0;
+  const double oz = georef ? georef->origin_z : 0.0;
+  for (const auto& p : config.probes) {
+    mon::ProbeSpec probe{p.name, {}, !p.z.has_value()};
+    if (dimension == 3) probe.position = {p.x - ox, p.y - oy, p.z.value_or(0.0) - oz};
+    else probe.position = {p.x - ox, p.z.value_or(0.0) - oz, 0.0};  // 2D: (x, elevation)
+    spec.probes.push_back(probe);
+  }
+  std::vector<Diagnostic> problems;
+  for (auto& s : resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems)) {
+    mon::SectionSpec section{s.name, {}, config.mesh.size > 0.0 ? config.mesh.size : 0.0};
+    for (const auto& p : s.line) section.polyline.push_back({p[0] - ox, p[1] - oy});
+    spec.sections.push_back(std::move(section));
+  }
+  if (!problems.empty()) throw formats::InputError(problems);
+  if (dimension == 3 && georef && config.terrain) spec.grid = make_output_grid(config, *georef);
+  return spec;
+}
+
+std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, const std::optional<Georef>& georef) {
+  std::vector<Diagnostic> problems;
+  const auto sections = resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems);
+  if (!config.terrain || !georef) return problems;  // lab cases: the domain is the mesh (checked by run)
+  const std::array<double, 4> box = domain_of(config, *georef);
+  const std::string box_text = fmt::format("[{:.2f}, {:.2f}, {:.2f}, {:.2f}]", box[0], box[1], box[2], box[3]);
+  for (std::size_t k = 0; k < sections.size(); ++k)
+    for (std::size_t p = 0; p < sections[k].line.size(); ++p) {
+      const auto& q = sections[k].line[p];
+      if (!inside(box, q[0], q[1]))
+        problems.push_back({config.case_file, 0, "sections." + sections[k].name + ".line[" + std::to_string(p) + "]",
+                            "point " + point_text(q[0], q[1]) + " is outside the domain " + box_text});
+    }
+  std::optional<RasterSampler> dem;
+  try {
+    dem.emplace(config.terrain->dem);
+  } catch (const formats::InputError& e) {
+    problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+    return problems;
+  }
+  for (const auto& p : config.probes) {
+    const std::string key = "probes." + p.name;
+    if (!inside(box, p.x, p.y)) {
+      problems.push_back({config.case_file, 0, key, "point " + point_text(p.x, p.y) + " is outside the domain " + box_text});
+      continue;
+    }
+    const double ground = dem->at(p.x, p.y);
+    if (p.z && !std::isnan(ground) && *p.z < ground)
+      problems.push_back({config.case_file, 0, key + ".z",
+                          fmt::format("probe at z = {:.2f} m is below the terrain ({:.2f} m at this point)", *p.z,
+                                      ground)});
+  }
+  return problems;
+}
+
+}  // namespace slidewave::postproc

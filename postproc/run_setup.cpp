@@ -152,17 +152,11 @@ mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std:
 
 std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, const std::optional<Georef>& georef) {
   std::vector<Diagnostic> problems;
-  const auto sections = resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems);
-  if (!config.terrain || !georef) return problems;  // lab cases: the domain is the mesh (checked by run)
-  const std::array<double, 4> box = domain_of(config, *georef);
-  const std::string box_text = fmt::format("[{:.2f}, {:.2f}, {:.2f}, {:.2f}]", box[0], box[1], box[2], box[3]);
-  for (std::size_t k = 0; k < sections.size(); ++k)
-    for (std::size_t p = 0; p < sections[k].line.size(); ++p) {
-      const auto& q = sections[k].line[p];
-      if (!inside(box, q[0], q[1]))
-        problems.push_back({config.case_file, 0, "sections." + sections[k].name + ".line[" + std::to_string(p) + "]",
-                            "point " + point_text(q[0], q[1]) + " is outside the domain " + box_text});
-    }
+  if (!config.terrain) {  // lab cases: the domain is the mesh (the run checks it)
+    resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems);
+    return problems;
+  }
+  // The DEM itself gives the CRS and the extent, so this runs before prep as well.
   std::optional<RasterSampler> dem;
   try {
     dem.emplace(config.terrain->dem);
@@ -170,6 +164,23 @@ std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, 
     problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
     return problems;
   }
+  const std::string crs = georef && !georef->crs_wkt.empty() ? georef->crs_wkt : dem->crs_wkt();
+  const auto sections = resolve_sections(config, crs, problems);
+  const auto& gt = dem->geotransform();
+  const std::array<double, 4> extent{gt[0], gt[3] + dem->ny() * gt[5], gt[0] + dem->nx() * gt[1], gt[3]};
+  const auto& aoi = config.terrain->aoi;
+  const std::array<double, 4> box = (aoi[2] > aoi[0] && aoi[3] > aoi[1])
+                                        ? std::array<double, 4>{std::max(aoi[0], extent[0]), std::max(aoi[1], extent[1]),
+                                                                std::min(aoi[2], extent[2]), std::min(aoi[3], extent[3])}
+                                        : extent;
+  const std::string box_text = fmt::format("[{:.2f}, {:.2f}, {:.2f}, {:.2f}]", box[0], box[1], box[2], box[3]);
+  for (const auto& section : sections)
+    for (std::size_t p = 0; p < section.line.size(); ++p) {
+      const auto& q = section.line[p];
+      if (!inside(box, q[0], q[1]))
+        problems.push_back({config.case_file, 0, "sections." + section.name + ".line[" + std::to_string(p) + "]",
+                            "point " + point_text(q[0], q[1]) + " is outside the domain " + box_text});
+    }
   for (const auto& p : config.probes) {
     const std::string key = "probes." + p.name;
     if (!inside(box, p.x, p.y)) {

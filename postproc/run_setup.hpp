@@ -41,7 +41,8 @@ solver::monitors::MonitorSpec make_monitor_spec(const formats::CaseConfig& confi
 
 // Bad monitor input, every problem at once (empty: all good): a section outside the domain
 // (a vertex outside the AOI or the DEM), a probe outside the domain or below the terrain,
-// a section file in a CRS other than the case's. Needs build/georef.json for terrain cases.
+// a section file in a CRS other than the case's (the DEM's). Reads the DEM, not the
+// georeference, so `validate` can call it before `prep`; `georef` (when present) gives the CRS.
 std::vector<formats::Diagnostic> check_monitor_inputs(const formats::CaseConfig& config,
                                                       const std::optional<Georef>& georef);
 

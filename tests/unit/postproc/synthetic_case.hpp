@@ -42,7 +42,9 @@ inline std::string utm11n_wkt() {
 
 inline double dem_elevation(double x) { return 90.0 + 0.1 * std::abs(x - kOriginX); }
 
-inline void write_dem(const fs::path& path) {
+// The DEM, or (lowering > 0) a failure surface that lowers it by `lowering` metres under
+// the slide's initial footprint (local x in [-60, -20], y in [60, 100]).
+inline void write_dem(const fs::path& path, double lowering = 0.0) {
   GDALAllRegister();
   DatasetPtr ds(GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), kNx, kNy, 1, GDT_Float32, nullptr));
   double gt[6] = {kWest, kCell, 0, kNorth, 0, -kCell};
@@ -52,7 +54,12 @@ inline void write_dem(const fs::path& path) {
   ds->SetSpatialRef(&srs);
   std::vector<float> z(static_cast<std::size_t>(kNx) * kNy);
   for (int j = 0; j < kNy; ++j)
-    for (int i = 0; i < kNx; ++i) z[static_cast<std::size_t>(j) * kNx + i] = static_cast<float>(dem_elevation(kWest + (i + 0.5) * kCell));
+    for (int i = 0; i < kNx; ++i) {
+      const double x = kWest + (i + 0.5) * kCell - kOriginX, y = kNorth - (j + 0.5) * kCell - kOriginY;
+      const bool under_slide = x > -60 && x < -20 && y > 60 && y < 100;
+      z[static_cast<std::size_t>(j) * kNx + i] =
+          static_cast<float>(dem_elevation(x + kOriginX) - (under_slide ? lowering : 0.0));
+    }
   if (ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, kNx, kNy, z.data(), kNx, kNy, GDT_Float32, 0, 0) != CE_None)
     throw std::runtime_error("cannot write the synthetic DEM " + path.string());
 }
@@ -72,11 +79,12 @@ inline SyntheticCase make_case(const std::string& tag) {
   fs::remove_all(c.dir);
   fs::create_directories(c.dir / "build");
   write_dem(c.dir / "dem.tif");
+  write_dem(c.dir / "failure.tif", 4.0);
   auto& cfg = c.config;
   cfg.case_dir = c.dir;
   cfg.case_file = c.dir / "case.toml";
   cfg.info.name = "synthetic";
-  cfg.terrain = formats::TerrainSection{c.dir / "dem.tif", std::nullopt, std::nullopt, {385100, 3800300, 385900, 3800900}};
+  cfg.terrain = formats::TerrainSection{c.dir / "dem.tif", c.dir / "failure.tif", std::nullopt, {385100, 3800300, 385900, 3800900}};
   cfg.output.raster_resolution = 10.0;
   cfg.output.wet_threshold = 0.01;
   cfg.mesh.size = 10.0;

@@ -1,0 +1,159 @@
+// Bad monitor input is refused before the run or post starts, with a message naming the
+// place (exit 3): a section outside the domain, a probe below the terrain, a section file in
+// another CRS than the DEM's.
+#include <gtest/gtest.h>
+#include <ogrsf_frmts.h>
+
+#include <fstream>
+
+#include "cli/app.hpp"
+#include "postproc/post.hpp"
+#include "postproc/run_setup.hpp"
+#include "synthetic_case.hpp"
+
+namespace slidewave::postproc {
+namespace {
+
+using testing::kOriginX;
+using testing::kOriginY;
+
+std::string joined(const std::vector<formats::Diagnostic>& problems) {
+  std::string s;
+  for (const auto& p : problems) s += p.to_string() + "\n";
+  return s;
+}
+
+TEST(BadMonitorInput, TheSyntheticCaseIsClean) {
+  auto c = testing::make_case("clean");
+  EXPECT_EQ(joined(check_monitor_inputs(c.config, c.georef)), "");
+  std::filesystem::remove_all(c.dir);
+}
+
+TEST(BadMonitorInput, SectionOutsideTheDomainIsNamed) {
+  auto c = testing::make_case("outside");
+  // The AOI ends at x = 385900: the second point is 500 m beyond it.
+  c.config.sections.push_back({"far", {{kOriginX, kOriginY}, {386400, kOriginY}}, std::nullopt, ""});
+  const auto problems = check_monitor_inputs(c.config, c.georef);
+  ASSERT_EQ(problems.size(), 1u) << joined(problems);
+  EXPECT_EQ(problems[0].key, "sections.far.line[1]");
+  EXPECT_NE(problems[0].message.find("outside the domain"), std::string::npos) << problems[0].message;
+  EXPECT_NE(problems[0].message.find("386400"), std::string::npos) << problems[0].message;
+  // Before prep there is no georef.json: the DEM alone gives the domain (validate calls this).
+  EXPECT_EQ(joined(check_monitor_inputs(c.config, std::nullopt)), joined(problems));
+  std::filesystem::remove_all(c.dir);
+}
+
+TEST(BadMonitorInput, ProbeBelowTheTerrainIsNamed) {
+  auto c = testing::make_case("below");
+  // The DEM is at 90 + 0.1 * 200 = 110 m at 200 m east of the valley axis.
+  c.config.probes.push_back({"buried", kOriginX + 200, kOriginY, 105.0});
+  c.config.probes.push_back({"above", kOriginX + 200, kOriginY, 115.0});
+  c.config.probes.push_back({"offmap", kOriginX + 2000, kOriginY, 115.0});
+  const auto problems = check_monitor_inputs(c.config, c.georef);
+  ASSERT_EQ(problems.size(), 2u) << joined(problems);
+  EXPECT_EQ(problems[0].key, "probes.buried.z");
+  EXPECT_NE(problems[0].message.find("below the terrain"), std::string::npos) << problems[0].message;
+  EXPECT_NE(problems[0].message.find("110.00"), std::string::npos) << problems[0].message;
+  EXPECT_EQ(problems[1].key, "probes.offmap");
+  std::filesystem::remove_all(c.dir);
+}
+
+TEST(BadMonitorInput, SectionFileInAnotherCrsIsRefused) {
+  auto c = testing::make_case("crs");
+  const auto path = c.dir / "section_wgs84.geojson";
+  {
+    GDALAllRegister();
+    DatasetPtr ds(GetGDALDriverManager()->GetDriverByName("GeoJSON")->Create(path.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    OGRSpatialReference wgs84;
+    wgs84.importFromEPSG(4326);
+    OGRLayer* layer = ds->CreateLayer("sections", &wgs84, wkbLineString, nullptr);
+    OGRFeature f(layer->GetLayerDefn());
+    OGRLineString line;
+    line.addPoint(-118.25, 34.34);
+    line.addPoint(-118.24, 34.35);
+    f.SetGeometry(&line);
+    ASSERT_EQ(layer->CreateFeature(&f), OGRERR_NONE);
+  }
+  c.config.sections.push_back({"wgs", {}, path, ""});
+  const auto problems = check_monitor_inputs(c.config, c.georef);
+  ASSERT_EQ(problems.size(), 1u) << joined(problems);
+  EXPECT_EQ(problems[0].file, path);
+  EXPECT_NE(problems[0].message.find("differs from the DEM's CRS"), std::string::npos) << problems[0].message;
+  // The same line in the case's CRS is accepted and read.
+  const auto utm_path = c.dir / "section_utm.geojson";
+  {
+    DatasetPtr ds(GetGDALDriverManager()->GetDriverByName("GeoJSON")->Create(utm_path.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    OGRSpatialReference utm;
+    utm.importFromEPSG(32611);
+    OGRLayer* layer = ds->CreateLayer("sections", &utm, wkbLineString, nullptr);
+    OGRFeature f(layer->GetLayerDefn());
+    OGRLineString line;
+    line.addPoint(kOriginX + 100, 3800400);
+    line.addPoint(kOriginX + 100, 3800800);
+    f.SetGeometry(&line);
+    ASSERT_EQ(layer->CreateFeature(&f), OGRERR_NONE);
+  }
+  c.config.sections.back().file = utm_path;
+  std::vector<formats::Diagnostic> none;
+  const auto resolved = resolve_sections(c.config, c.georef.crs_wkt, none);
+  EXPECT_TRUE(none.empty()) << joined(none);
+  ASSERT_EQ(resolved.size(), 2u);
+  EXPECT_EQ(resolved[1].line.size(), 2u);
+  EXPECT_EQ(resolved[1].line[0][0], kOriginX + 100);
+  std::filesystem::remove_all(c.dir);
+}
+
+// The command line: `slidewave post` on a case with a section outside the domain exits 3
+// and writes nothing, though the run outputs are all there.
+TEST(BadMonitorInput, PostExitsWithThreeBeforeWritingAnything) {
+  auto c = testing::make_case("cli");
+  testing::run_synthetic(c);
+  std::ofstream(c.dir / "case.toml") << R"(
+[case]
+name = "synthetic"
+[terrain]
+dem = "dem.tif"
+failure_surface = "failure.tif"
+aoi = [385100, 3800300, 385900, 3800900]
+[mesh]
+size = 10
+[materials.water]
+model = "newtonian"
+density = 1000
+viscosity = 0.001
+[parts.water]
+material = "water"
+[solver]
+end_time = 20
+[output]
+raster_resolution = 10
+[[probes]]
+name = "P1"
+x = 385470
+y = 3800600
+z = 95
+[[sections]]
+name = "dam"
+line = [[385500, 3800400], [385500, 3800800]]
+[[sections]]
+name = "far"
+line = [[385500, 3800600], [386400, 3800600]]
+)";
+  const std::string case_file = (c.dir / "case.toml").string();
+  std::vector<std::string> args{"slidewave", "post", case_file};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  const int status = cli::run_command_line(static_cast<int>(argv.size()), argv.data());
+  const std::string log = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(status, 3) << log;
+  EXPECT_NE(log.find("sections.far.line[1]: point (386400.00, 3800600.00) is outside the domain"), std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("dam"), std::string::npos) << "the good section is not blamed: " << log;
+  EXPECT_FALSE(std::filesystem::exists(c.dir / "out" / "sections.nc"));
+  EXPECT_FALSE(std::filesystem::exists(c.dir / "out" / "maps"));
+  std::filesystem::remove_all(c.dir);
+}
+
+}  // namespace
+}  // namespace slidewave::postproc

@@ -16,29 +16,46 @@ double regularized_inverse_rate(double m, double rate) {
 
 }  // namespace
 
-double apparent_viscosity(const Material& material, const ViscosityContext& context) {
+double yield_stress(const Material& material, double pressure, bool on_basal_boundary) {
   switch (material.model) {
     case MaterialModel::newtonian:
-      return material.viscosity;
+      return 0.0;
     case MaterialModel::bingham:
-      return material.viscosity +
-             material.yield_stress *
-                 regularized_inverse_rate(material.regularization, context.equivalent_strain_rate);
+      return material.yield_stress;
     case MaterialModel::frictional_viscoplastic: {
-      const double phi = context.on_basal_boundary && material.basal_friction_angle >= 0.0
-                             ? material.basal_friction_angle
-                             : material.friction_angle;
-      const double compression = std::max(context.pressure, 0.0);
-      const double yield = material.cohesion + compression * std::tan(phi);
-      return material.viscosity +
-             yield * regularized_inverse_rate(material.regularization, context.equivalent_strain_rate);
+      const double phi = on_basal_boundary && material.basal_friction_angle >= 0.0 ? material.basal_friction_angle
+                                                                                   : material.friction_angle;
+      // Mohr-Coulomb in the mono-phase model: p is the total pressure of the slide
+      // (paper Sec. 2.2, no effective stress). In tension there is no friction to mobilize.
+      const double compression = std::max(pressure, 0.0);
+      return material.cohesion + compression * std::tan(phi);
     }
   }
-  return material.viscosity;
+  return 0.0;
+}
+
+double apparent_viscosity(const Material& material, const ViscosityContext& context) {
+  if (material.model == MaterialModel::newtonian) return material.viscosity;
+  const double tau0 = yield_stress(material, context.pressure, context.on_basal_boundary);
+  return material.viscosity + tau0 * regularized_inverse_rate(material.regularization, context.equivalent_strain_rate);
+}
+
+double stabilization_viscosity(const MaterialTable& table, const Material& material, double apparent) {
+  return std::min(apparent, std::max(table.max_stabilization_viscosity, material.viscosity));
 }
 
 double stabilization_viscosity(const MaterialTable& table, double apparent) {
   return std::min(apparent, table.max_stabilization_viscosity);
+}
+
+double relaxed_viscosity(const MaterialTable& table, double previous, double candidate) {
+  const double w = table.viscosity_relaxation;
+  if (!(previous > 0.0) || !(candidate > 0.0) || w >= 1.0) return candidate;
+  return std::exp((1.0 - w) * std::log(previous) + w * std::log(candidate));
+}
+
+bool is_basal_group(const MaterialTable& table, BoundaryGroup group) {
+  return std::find(table.basal_groups.begin(), table.basal_groups.end(), group) != table.basal_groups.end();
 }
 
 }  // namespace slidewave::solver

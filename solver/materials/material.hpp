@@ -7,12 +7,47 @@
 // iteration, mu_bar, and never knows which law produced it: adding a law means adding an
 // enum value and a branch in apparent_viscosity(), not touching the scheme.
 //
+//   newtonian                 mu_bar = mu                                          (Eq. 6)
+//   bingham                   mu_bar = mu + tau_0 (1 - exp(-m |g|)) / |g|          (Eq. 9)
+//   frictional_viscoplastic   the same with tau_0 = c + max(p, 0) tan(phi)         (Eq. 10-11)
+//
+// with |g| = sqrt(1/2 gamma_ij gamma_ij), gamma_ij = dv_i/dx_j + dv_j/dx_i, so that in
+// simple shear |g| = |du/dy| and the shear stress is mu du/dy + tau_0 (1 - exp(-m |du/dy|)):
+// Bingham's tau_0 + mu |g| once m |g| >> 1, a very viscous fluid (mu_bar -> mu + m tau_0)
+// below |g| ~ 1/m. p is the pressure, compression positive; a material in tension (p < 0)
+// keeps its cohesion but has no frictional strength.
+//
+// How the scheme copes with mu_bar ~ m tau_0 at rest (huge: 2e5 Pa s for the Rzadkiewicz sand,
+// ~1e6 Pa s for a granular slide at rest), see also solver/time/two_step_scheme.cpp:
+//   - Picard on mu_bar: each nonlinear iteration evaluates mu_bar with the strain rate of the
+//     current velocity iterate and the pressure of the previous pressure solve, then solves
+//     the momentum equation linear in the velocity increment;
+//   - under-relaxation of that Picard update in log space (relaxed_viscosity): in a yielded
+//     zone mu_bar ~ tau_0 / |g|, and the plain Picard map |g_k| -> |g_k+1| has a slope close
+//     to -1 when viscosity dominates inertia (it oscillates and does not converge); the
+//     geometric mean with the previous iterate brings the slope to about 0 and keeps mu_bar
+//     positive across its many decades;
+//   - a cap of the viscosity inside the FIC stabilization parameter tau only
+//     (stabilization_viscosity): with the full mu_bar, tau ~ h^2 / (8 mu_bar) would vanish
+//     and leave the equal-order pressure without stabilization exactly where the material
+//     is at rest; the momentum matrix keeps the full mu_bar;
+//   - the momentum matrix of a mixed water/slide mesh spans ~1e9 in viscosity: the cases
+//     with yield-stress materials use the direct solver (CHOLMOD) for momentum, not CG.
+//
 // Mixed elements (nodes of different materials, e.g. at the water-slide interface) take
 // the material held by most of their non-rigid nodes; a tie goes to the lower material
 // index, i.e. the first in the material table (the same rule as solver/remesh). Rigid
 // nodes do not vote. The element's density, viscosity and bulk modulus are then all those
 // of that one material, so mass is counted once, with one density per element.
+//
+// Basal friction (paper Sec. 3.2 and 4.2): an element with a node on a rigid boundary whose
+// group is in MaterialTable::basal_groups uses the material's basal_friction_angle instead of
+// friction_angle in Eq. 10. The layer of elements along the failure surface is where the
+// slide shears, so its yield stress is the one of the sliding contact (24 deg under the
+// Fritz gravel, 11 deg under Vajont), while the slide body keeps its internal angle.
 #pragma once
+
+#include "solver/mesh/particle_mesh.hpp"
 
 #include <array>
 #include <cstdint>
@@ -41,11 +76,18 @@ struct MaterialTable {
   // Upper bound of the viscosity used inside the FIC stabilization parameter tau:
   // a yield-stress material at rest has mu_bar ~ m * tau_0 (huge), which would make
   // tau ~ h^2 / (8 mu_bar) vanish and leave the equal-order pressure unstabilized.
-  // The momentum equation keeps the full mu_bar; only tau uses min(mu_bar, this).
+  // The momentum equation keeps the full mu_bar; only tau uses
+  // min(mu_bar, max(this, plastic viscosity mu)): a Newtonian fluid is never capped.
   double max_stabilization_viscosity = 0.1;  // Pa s
+  // Weight of the new Picard value of mu_bar, in log space (relaxed_viscosity): 1 is plain
+  // Picard, 0.5 the geometric mean of the new and previous iterates.
+  double viscosity_relaxation = 1.0;
+  // Rigid boundary groups whose elements use basal_friction_angle. DESIGN's `basal` by
+  // default; add terrain, dam, ... to give every rigid contact the basal angle.
+  std::vector<BoundaryGroup> basal_groups{BoundaryGroup::basal};
 };
 
-// Where an element sits: elements touching a rigid boundary of group `basal` use the
+// Where an element sits: elements touching a rigid boundary of a basal group use the
 // basal friction angle (paper Sec. 3.2 and 4.2).
 struct ViscosityContext {
   double equivalent_strain_rate = 0.0;  // |gamma_dot| = sqrt(1/2 gamma_dot_ij gamma_dot_ij), 1/s
@@ -53,13 +95,26 @@ struct ViscosityContext {
   bool on_basal_boundary = false;
 };
 
+// tau_0 of Eq. 9 (bingham) or Eq. 10 (frictional: c + max(p, 0) tan(phi), phi the basal
+// angle on a basal boundary); 0 for a Newtonian fluid.
+double yield_stress(const Material& material, double pressure, bool on_basal_boundary);
+
 // Apparent viscosity mu_bar (Pa s) of Eq. 6 (newtonian), Eq. 9 (Papanastasiou-regularized
 // Bingham) and Eq. 11 (frictional viscoplastic: tau_0 = c + p tan(phi), with no
 // frictional strength in tension: p < 0 counts as 0).
 double apparent_viscosity(const Material& material, const ViscosityContext& context);
 
 // The viscosity used in the stabilization parameter tau (see max_stabilization_viscosity).
+double stabilization_viscosity(const MaterialTable& table, const Material& material, double apparent);
 double stabilization_viscosity(const MaterialTable& table, double apparent);
+
+// Under-relaxed Picard update of mu_bar: exp((1-w) ln previous + w ln candidate), w the
+// table's viscosity_relaxation. Returns the candidate when there is no positive previous
+// value (first iteration) or either value is zero (an inviscid frictional element at p = 0).
+double relaxed_viscosity(const MaterialTable& table, double previous, double candidate);
+
+// Whether a rigid node of this group makes its elements use the basal friction angle.
+bool is_basal_group(const MaterialTable& table, BoundaryGroup group);
 
 // The mixed-element rule (header comment): the material of most non-rigid nodes, ties to
 // the lower index (deterministic). Returns -1 if all nodes are rigid.

@@ -1,0 +1,223 @@
+// The laws of the paper's Sec. 2.2 against their closed forms: Eq. 9's simple-shear stress
+// mu |g| + tau_0 (1 - exp(-m |g|)) for every m, its limits (m -> inf: Bingham; |g| -> 0:
+// mu + m tau_0), Eq. 10's pressure dependence (compression only), the basal angle, the
+// cap inside the FIC tau, the Picard update and the case-file conversion (degrees).
+#include "solver/materials/material.hpp"
+#include "solver/materials/material_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace slidewave::solver {
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+Material bingham(double tau0, double mu, double m) {
+  Material material;
+  material.model = MaterialModel::bingham;
+  material.yield_stress = tau0;
+  material.viscosity = mu;
+  material.regularization = m;
+  return material;
+}
+
+Material frictional(double c, double phi_deg, double basal_deg, double m) {
+  Material material;
+  material.model = MaterialModel::frictional_viscoplastic;
+  material.viscosity = 0.0;
+  material.cohesion = c;
+  material.friction_angle = phi_deg * deg;
+  material.basal_friction_angle = basal_deg < 0.0 ? -1.0 : basal_deg * deg;
+  material.regularization = m;
+  return material;
+}
+
+// Shear stress of simple shear u(y): |g| = |du/dy| and tau_xy = mu_bar |g|.
+double shear_stress(const Material& material, double rate, double pressure = 0.0, bool basal = false) {
+  return apparent_viscosity(material, {rate, pressure, basal}) * rate;
+}
+
+TEST(Newtonian, ApparentViscosityIsTheViscosityWhateverTheState) {
+  Material water;
+  water.viscosity = 1.0e-3;
+  for (double rate : {0.0, 1e-9, 1.0, 1e6})
+    for (double p : {-1e5, 0.0, 1e7}) EXPECT_DOUBLE_EQ(apparent_viscosity(water, {rate, p, true}), 1.0e-3);
+  EXPECT_DOUBLE_EQ(yield_stress(water, 1e7, false), 0.0);
+}
+
+TEST(Bingham, SimpleShearStressIsTheClosedFormOfEq9) {
+  // tau = mu |g| + tau0 (1 - exp(-m |g|)) over nine decades of rate and three m.
+  for (double m : {10.0, 1000.0, 1.0e5}) {
+    const auto material = bingham(200.0, 0.5, m);
+    for (double rate = 1e-7; rate < 1e3; rate *= 3.7) {
+      const double expected = 0.5 * rate + 200.0 * (1.0 - std::exp(-m * rate));
+      EXPECT_NEAR(shear_stress(material, rate), expected, 1e-9 * expected) << "m " << m << " rate " << rate;
+    }
+  }
+}
+
+TEST(Bingham, TendsToTheIdealBinghamLawAsMGrows) {
+  // For a fixed rate the regularization error tau0 exp(-m |g|) vanishes as m -> inf, and
+  // below the yield stress the rate that carries a given stress vanishes like 1/m.
+  const double tau0 = 100.0, mu = 10.0, rate = 0.01;
+  double previous_error = 1e300;
+  for (double m : {1e2, 3e2, 1e3, 2e3}) {
+    const double error = std::abs(shear_stress(bingham(tau0, mu, m), rate) - (tau0 + mu * rate));
+    EXPECT_LT(error, previous_error);
+    EXPECT_NEAR(error, tau0 * std::exp(-m * rate), 1e-9 * tau0);
+    previous_error = error;
+  }
+  EXPECT_LT(previous_error, 1e-8 * tau0);  // m |g| = 20
+  // Stress 0.5 tau0 (below yield, mu ~ 0): the creeping rate is -ln(0.5)/m.
+  for (double m : {1e2, 1e4}) {
+    const auto material = bingham(tau0, 0.0, m);
+    const double creep = std::log(2.0) / m;
+    EXPECT_NEAR(shear_stress(material, creep), 0.5 * tau0, 1e-9 * tau0);
+  }
+}
+
+TEST(Bingham, AtRestTheViscosityIsFiniteAndContinuous) {
+  const auto material = bingham(200.0, 1.0e-3, 1000.0);
+  const double at_rest = 1.0e-3 + 1000.0 * 200.0;
+  EXPECT_DOUBLE_EQ(apparent_viscosity(material, {0.0, 0.0, false}), at_rest);
+  // Both sides of the series/exact switch at m |g| = 1e-8 follow the Taylor expansion
+  // mu + m tau0 (1 - x/2 + x^2/6), x = m |g|, to rounding.
+  for (double rate : {0.99e-11, 1.01e-11, 1e-10}) {
+    const double x = 1000.0 * rate;
+    const double taylor = 1.0e-3 + 1000.0 * 200.0 * (1.0 - x / 2.0 + x * x / 6.0);
+    EXPECT_NEAR(apparent_viscosity(material, {rate, 0.0, false}), taylor, 1e-12 * at_rest) << rate;
+  }
+  // mu_bar decreases and the stress increases with the rate: one stress per rate.
+  double previous_mu = 1e300, previous_stress = -1.0;
+  for (double rate = 1e-9; rate < 1e4; rate *= 2.0) {
+    const double mu_bar = apparent_viscosity(material, {rate, 0.0, false});
+    EXPECT_LT(mu_bar, previous_mu);
+    EXPECT_GT(mu_bar * rate, previous_stress);
+    previous_mu = mu_bar;
+    previous_stress = mu_bar * rate;
+  }
+}
+
+TEST(Frictional, YieldStressIsCohesionPlusPressureTimesTanPhi) {
+  const auto slide = frictional(1000.0, 34.0, 11.0, 1e4);
+  for (double p : {0.0, 1e3, 1e5, 1e7}) {
+    EXPECT_NEAR(yield_stress(slide, p, false), 1000.0 + p * std::tan(34.0 * deg), 1e-9 * (1000.0 + p));
+    EXPECT_NEAR(yield_stress(slide, p, true), 1000.0 + p * std::tan(11.0 * deg), 1e-9 * (1000.0 + p));
+    // Eq. 11 in simple shear, yielded (m |g| = 1e4): the stress is the yield stress.
+    EXPECT_NEAR(shear_stress(slide, 1.0, p), yield_stress(slide, p, false), 1e-9 * (1000.0 + p));
+    EXPECT_NEAR(shear_stress(slide, 1.0, p, true), yield_stress(slide, p, true), 1e-9 * (1000.0 + p));
+  }
+}
+
+TEST(Frictional, NoFrictionalStrengthInTension) {
+  const auto cohesive = frictional(500.0, 40.0, -1.0, 1e3);
+  const auto granular = frictional(0.0, 43.0, 24.0, 1e3);
+  for (double p : {-1.0, -1e3, -1e6}) {
+    EXPECT_DOUBLE_EQ(yield_stress(cohesive, p, false), 500.0);  // cohesion only
+    EXPECT_DOUBLE_EQ(yield_stress(granular, p, true), 0.0);
+    EXPECT_DOUBLE_EQ(apparent_viscosity(granular, {0.0, p, false}), 0.0);  // mu = 0: inviscid
+  }
+  // Continuous through p = 0.
+  EXPECT_NEAR(yield_stress(granular, 1e-9, false), 0.0, 1e-9);
+}
+
+TEST(Frictional, BasalAngleOnlyOnBasalElementsAndOnlyWhenGiven) {
+  const auto with_basal = frictional(0.0, 40.0, 20.0, 1e3);
+  const auto without_basal = frictional(0.0, 40.0, -1.0, 1e3);
+  const double p = 2.0e4;
+  EXPECT_NEAR(yield_stress(with_basal, p, true) / yield_stress(with_basal, p, false),
+              std::tan(20.0 * deg) / std::tan(40.0 * deg), 1e-12);
+  EXPECT_DOUBLE_EQ(yield_stress(without_basal, p, true), yield_stress(without_basal, p, false));
+  // A Bingham material has no friction: the basal flag changes nothing.
+  const auto mud = bingham(100.0, 1.0, 1e3);
+  EXPECT_DOUBLE_EQ(apparent_viscosity(mud, {0.5, p, true}), apparent_viscosity(mud, {0.5, p, false}));
+}
+
+TEST(BasalGroups, DefaultIsTheBasalGroupAndCanBeWidened) {
+  MaterialTable table;
+  EXPECT_TRUE(is_basal_group(table, BoundaryGroup::basal));
+  EXPECT_FALSE(is_basal_group(table, BoundaryGroup::terrain));
+  EXPECT_FALSE(is_basal_group(table, BoundaryGroup::wall));
+  table.basal_groups = {BoundaryGroup::basal, BoundaryGroup::terrain, BoundaryGroup::wall};
+  EXPECT_TRUE(is_basal_group(table, BoundaryGroup::terrain));
+  EXPECT_FALSE(is_basal_group(table, BoundaryGroup::none));
+}
+
+TEST(Stabilization, CapOnlyAboveThePlasticViscosity) {
+  MaterialTable table;
+  table.max_stabilization_viscosity = 0.1;
+  Material honey;
+  honey.viscosity = 10.0;  // a viscous Newtonian fluid keeps its own tau
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, honey, 10.0), 10.0);
+  const auto sand = bingham(200.0, 1.0e-3, 1000.0);
+  const double at_rest = apparent_viscosity(sand, {0.0, 0.0, false});
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, sand, at_rest), 0.1);
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, sand, 0.05), 0.05);
+  const auto mud = bingham(100.0, 2.0, 1000.0);  // plastic viscosity above the cap
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, mud, 1e5), 2.0);
+}
+
+TEST(Picard, RelaxedUpdateIsTheWeightedGeometricMean) {
+  MaterialTable table;
+  table.viscosity_relaxation = 0.5;
+  EXPECT_NEAR(relaxed_viscosity(table, 1e6, 1e-2), 1e2, 1e-9);
+  EXPECT_DOUBLE_EQ(relaxed_viscosity(table, 0.0, 3.0), 3.0);   // no previous iterate
+  EXPECT_DOUBLE_EQ(relaxed_viscosity(table, 3.0, 0.0), 0.0);   // inviscid now (p = 0)
+  table.viscosity_relaxation = 1.0;
+  EXPECT_DOUBLE_EQ(relaxed_viscosity(table, 1e6, 1e-2), 1e-2);  // plain Picard
+}
+
+// One element of a layer in simple shear, inertia A (= rho h^2 / dt) against the law:
+// A g + tau(g) = S. Picard freezes mu_bar(g_k) and solves (A + mu_bar) g_{k+1} = S. For a
+// law whose stress grows and whose mu_bar falls with the rate (Eq. 9, 11) the map contracts
+// with factor (tau - g tau') / S < 1 at the solution: it converges, slowly when the stress
+// is near yield and inertia is small. This is the iteration of the scheme, reduced to 1D.
+TEST(Picard, ConvergesOnTheOneElementShearProblem) {
+  const auto sand = bingham(200.0, 1.0e-3, 1000.0);
+  for (double A : {1.0, 100.0, 1e4})
+    for (double S : {50.0, 250.0, 2000.0}) {
+      double rate = 0.0;
+      int iterations = 0;
+      for (; iterations < 20000; ++iterations) {
+        const double next = S / (A + apparent_viscosity(sand, {rate, 0.0, false}));
+        const bool done = std::abs(next - rate) <= 1e-12 * std::abs(next);
+        rate = next;
+        if (done) break;
+      }
+      EXPECT_LT(iterations, 20000) << "A " << A << " S " << S;
+      EXPECT_NEAR(A * rate + shear_stress(sand, rate), S, 1e-8 * S) << "A " << A << " S " << S;
+    }
+}
+
+TEST(CaseConversion, DegreesBecomeRadiansAndNamesKeepTheirOrder) {
+  formats::CaseConfig config;
+  formats::MaterialSection water;
+  water.name = "water";
+  formats::MaterialSection slide;
+  slide.name = "slide";
+  slide.model = formats::MaterialModel::frictional_viscoplastic;
+  slide.density = 1620.0;
+  slide.viscosity = 0.0;
+  slide.friction_angle = 43.0;
+  slide.basal_friction_angle = 24.0;
+  slide.regularization = 500.0;
+  config.materials["water"] = water;
+  config.materials["slide"] = slide;
+  const auto table = material_table_from_case(config);
+  ASSERT_EQ(table.materials.size(), 2u);
+  EXPECT_EQ(material_index(table, "slide"), 0);  // sorted names
+  EXPECT_EQ(material_index(table, "water"), 1);
+  EXPECT_EQ(material_index(table, "rock"), -1);
+  const auto& s = table.materials[0];
+  EXPECT_EQ(s.model, MaterialModel::frictional_viscoplastic);
+  EXPECT_NEAR(s.friction_angle, 43.0 * deg, 1e-15);
+  EXPECT_NEAR(s.basal_friction_angle, 24.0 * deg, 1e-15);
+  EXPECT_DOUBLE_EQ(s.regularization, 500.0);
+  EXPECT_LT(table.materials[1].basal_friction_angle, 0.0);  // none given: the bulk angle
+}
+
+}  // namespace
+}  // namespace slidewave::solver

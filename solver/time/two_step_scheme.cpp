@@ -40,6 +40,8 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<fem::Tensor<Dim>> element_L;
   linalg::Vector R, dv, F, p;
   std::vector<std::uint8_t> element_ok;
+  // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
+  bool viscosity_from_this_step = false;
 };
 
 template <int Dim>
@@ -74,7 +76,7 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
       const auto node = static_cast<std::size_t>(mesh.elements.nodes[e][a]);
       w.local[e][a] = w.active_index[node];
       node_materials[a] = nodes.kind[node] == NodeKind::fluid ? nodes.material[node] : -1;
-      if (nodes.kind[node] != NodeKind::fluid && nodes.group[node] == BoundaryGroup::basal) w.on_basal[e] = 1;
+      if (nodes.kind[node] != NodeKind::fluid && is_basal_group(materials_, nodes.group[node])) w.on_basal[e] = 1;
     }
     int material = element_material(materials_, node_materials);
     mesh.elements.material[e] = material < 0 ? 0 : material;
@@ -93,6 +95,7 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   if (!w.momentum_solver) w.momentum_solver = linalg::make_linear_solver(settings_.momentum_solver);
   if (!w.pressure_solver) w.pressure_solver = linalg::make_linear_solver(settings_.pressure_solver);
   w.momentum_analyzed = w.pressure_analyzed = false;
+  w.viscosity_from_this_step = false;
 
   w.element_K.assign(ne * linalg::upper_size(Workspace::m), 0.0);
   w.element_R.assign(ne * Workspace::m, 0.0);
@@ -162,7 +165,10 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
     context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
     context.pressure = p_mean;
     context.on_basal_boundary = w.on_basal[e] != 0;
-    const double mu = apparent_viscosity(material, context);
+    // Picard on mu_bar, under-relaxed in log space after the first iteration of the step
+    // (materials/material.hpp: why the plain update oscillates in yielded zones).
+    double mu = apparent_viscosity(material, context);
+    if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
     element_viscosity_[e] = mu;
     const double bulk_tangent =
         std::min(material.bulk_modulus * theta * dt,
@@ -206,6 +212,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
     }
   }
 
+  w.viscosity_from_this_step = true;
   // Deterministic scatter (element order), then the nodal lumped-mass terms.
   w.momentum_pattern.scatter(w.element_K, w.K);
   const int n_active = static_cast<int>(w.active_nodes.size());
@@ -278,7 +285,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
     const auto L = fem::velocity_gradient<Dim>(g, v);
     w.element_L[e] = L;
-    const double mu_tau = stabilization_viscosity(materials_, element_viscosity_[e]);
+    const double mu_tau = stabilization_viscosity(materials_, material, element_viscosity_[e]);
     fem::PressureElementInput in;
     in.density = material.density;
     in.bulk_modulus = material.bulk_modulus;
@@ -363,6 +370,7 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
   const int n_active = static_cast<int>(w.active_nodes.size());
   const double theta = settings_.theta;
 
+  w.viscosity_from_this_step = false;
   // Predictor: the velocity of the step start (rigid nodes: their prescribed value).
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     nodes.v[i] = nodes.v_old[i];

@@ -21,18 +21,21 @@
 // ~1e6 Pa s for a granular slide at rest), see also solver/time/two_step_scheme.cpp:
 //   - Picard on mu_bar: each nonlinear iteration evaluates mu_bar with the strain rate of the
 //     current velocity iterate and the pressure of the previous pressure solve, then solves
-//     the momentum equation linear in the velocity increment;
-//   - under-relaxation of that Picard update in log space (relaxed_viscosity): in a yielded
-//     zone mu_bar ~ tau_0 / |g|, and the plain Picard map |g_k| -> |g_k+1| has a slope close
-//     to -1 when viscosity dominates inertia (it oscillates and does not converge); the
-//     geometric mean with the previous iterate brings the slope to about 0 and keeps mu_bar
-//     positive across its many decades;
+//     the momentum equation, linear in the velocity increment. For one element in simple
+//     shear the Picard map contracts with factor (tau - g dtau/dg) / (applied stress) < 1
+//     (tests/unit/materials): it converges, but slowly near yield when inertia is small;
+//   - options of the table: log-space under-relaxation of the update (viscosity_relaxation)
+//     and a number of iterations after which mu_bar is frozen for the rest of the step
+//     (viscosity_update_iterations; 1 lags mu_bar by one time step);
 //   - a cap of the viscosity inside the FIC stabilization parameter tau only
 //     (stabilization_viscosity): with the full mu_bar, tau ~ h^2 / (8 mu_bar) would vanish
 //     and leave the equal-order pressure without stabilization exactly where the material
 //     is at rest; the momentum matrix keeps the full mu_bar;
-//   - the momentum matrix of a mixed water/slide mesh spans ~1e9 in viscosity: the cases
-//     with yield-stress materials use the direct solver (CHOLMOD) for momentum, not CG.
+//   - the momentum matrix spans many decades of viscosity: cases with yield-stress
+//     materials use the direct solver (CHOLMOD) for momentum, not CG, and the full bulk
+//     tangent kappa dt (SchemeSettings::bulk_tangent_factor large): with the cap
+//     rho h^2 / dt, a slab of stiff (mu_bar >> rho h^2 / dt) material lets the staggered
+//     velocity-pressure iteration overshoot and the pressure grows without bound.
 //
 // Mixed elements (nodes of different materials, e.g. at the water-slide interface) take
 // the material held by most of their non-rigid nodes; a tie goes to the lower material
@@ -82,6 +85,10 @@ struct MaterialTable {
   // Weight of the new Picard value of mu_bar, in log space (relaxed_viscosity): 1 is plain
   // Picard, 0.5 the geometric mean of the new and previous iterates.
   double viscosity_relaxation = 1.0;
+  // Nonlinear iterations of a step in which mu_bar is re-evaluated (Picard); after them it
+  // stays frozen so that the velocity-pressure iteration converges on a fixed linear
+  // operator. 1: mu_bar lagged by one step (from v^n, p^n); large: full Picard.
+  int viscosity_update_iterations = 1000;
   // Rigid boundary groups whose elements use basal_friction_angle. DESIGN's `basal` by
   // default; add terrain, dam, ... to give every rigid contact the basal angle.
   std::vector<BoundaryGroup> basal_groups{BoundaryGroup::basal};

@@ -42,6 +42,7 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<std::uint8_t> element_ok;
   // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
   bool viscosity_from_this_step = false;
+  int viscosity_updates = 0;  // Picard updates of mu_bar in this step
 };
 
 template <int Dim>
@@ -165,11 +166,15 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
     context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
     context.pressure = p_mean;
     context.on_basal_boundary = w.on_basal[e] != 0;
-    // Picard on mu_bar, under-relaxed in log space after the first iteration of the step
-    // (materials/material.hpp: why the plain update oscillates in yielded zones).
-    double mu = apparent_viscosity(material, context);
-    if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
-    element_viscosity_[e] = mu;
+    // Picard on mu_bar (strain rate of this iterate, pressure of the previous solve),
+    // optionally under-relaxed in log space, and frozen after the table's
+    // viscosity_update_iterations (materials/material.hpp).
+    double mu = element_viscosity_[e];
+    if (w.viscosity_updates < materials_.viscosity_update_iterations) {
+      mu = apparent_viscosity(material, context);
+      if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
+      element_viscosity_[e] = mu;
+    }
     const double bulk_tangent =
         std::min(material.bulk_modulus * theta * dt,
                  settings_.bulk_tangent_factor * material.density * g.size * g.size / (theta * dt));
@@ -213,6 +218,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
   }
 
   w.viscosity_from_this_step = true;
+  ++w.viscosity_updates;
   // Deterministic scatter (element order), then the nodal lumped-mass terms.
   w.momentum_pattern.scatter(w.element_K, w.K);
   const int n_active = static_cast<int>(w.active_nodes.size());
@@ -371,6 +377,7 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
   const double theta = settings_.theta;
 
   w.viscosity_from_this_step = false;
+  w.viscosity_updates = 0;
   // Predictor: the velocity of the step start (rigid nodes: their prescribed value).
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     nodes.v[i] = nodes.v_old[i];

@@ -9,6 +9,7 @@
 #include "preproc/atomic_output.hpp"
 #include "preproc/lab_mesh.hpp"
 #include "preproc/prep_report.hpp"
+#include "preproc/terrain_prep.hpp"
 
 namespace slidewave::preproc {
 
@@ -29,9 +30,7 @@ std::vector<formats::Diagnostic> check_prep_inputs(const formats::CaseConfig& co
                         "prep needs either [terrain] (DEM and failure surface) or [geometry] (a .geo file)"});
     return problems;
   }
-  // Real-terrain prep (DEM, failure surface, dam) lands in the next step.
-  problems.push_back({config.case_file, 0, "terrain", "real-terrain prep is not available in this build yet"});
-  return problems;
+  return check_terrain_inputs(config);
 }
 
 PrepOutcome run_prep(const formats::CaseConfig& config) {
@@ -46,6 +45,8 @@ PrepOutcome run_prep(const formats::CaseConfig& config) {
   if (config.geometry) {
     const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh);
     report = lab_report_json(config, stats);
+  } else {
+    report = prepare_terrain_mesh(config, outcome.mesh, out_dir / "georef.json");
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["time_seconds"] = std::round(seconds * 100.0) / 100.0;

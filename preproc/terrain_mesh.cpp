@@ -1,0 +1,654 @@
+#include "preproc/terrain_mesh.hpp"
+
+#include <fmt/format.h>
+#include <gmsh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "preproc/gmsh_session.hpp"
+#include "preproc/mesh_statistics.hpp"
+#include "preproc/prep_report.hpp"
+
+namespace slidewave::preproc {
+namespace {
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+struct PartSizes {
+  double landslide, water, terrain, growth;
+};
+
+PartSizes part_sizes(const formats::MeshSection& mesh) {
+  auto size_of = [&](const char* part) {
+    const auto it = mesh.part_size.find(part);
+    return it != mesh.part_size.end() ? it->second : mesh.size;
+  };
+  return {size_of("landslide"), size_of("water"), size_of("terrain"), std::max(1.0, mesh.growth)};
+}
+
+// ---------------------------------------------------------------------------------------
+// Mesh size in plan, on the DEM grid: the part's size inside the slide and the lake, growing
+// by (growth - 1) per metre of distance from them (a geometric progression of element sizes
+// with ratio `growth`), capped by the terrain size.
+class SizeField {
+ public:
+  SizeField(const ElevationGrid& grid, const RasterAnalysis& rasters, const PartSizes& sizes,
+            std::array<double, 2> origin)
+      : gt_(grid.grid.geotransform), columns_(grid.grid.columns), rows_(grid.grid.rows), origin_(origin) {
+    const auto slide_distance = distance_to(rasters.slide, grid);
+    const auto lake_distance = distance_to(rasters.lake, grid);
+    size_.resize(slide_distance.size());
+    for (std::size_t i = 0; i < size_.size(); ++i)
+      size_[i] = std::min({sizes.terrain, sizes.landslide + (sizes.growth - 1.0) * slide_distance[i],
+                           sizes.water + (sizes.growth - 1.0) * lake_distance[i]});
+  }
+
+  // Size at a point given in local coordinates (nearest cell).
+  double at(double x_local, double y_local) const {
+    const int c = std::clamp(static_cast<int>((x_local + origin_[0] - gt_[0]) / gt_[1]), 0, columns_ - 1);
+    const int r = std::clamp(static_cast<int>((y_local + origin_[1] - gt_[3]) / gt_[5]), 0, rows_ - 1);
+    return size_[static_cast<std::size_t>(r) * columns_ + c];
+  }
+
+ private:
+  // Two-pass chamfer distance (m) to the cells of `mask`; infinite when the mask is empty.
+  static std::vector<double> distance_to(const std::vector<char>& mask, const ElevationGrid& grid) {
+    const int nx = grid.grid.columns, ny = grid.grid.rows;
+    const double dx = grid.cell_width(), dy = grid.cell_height(), dd = std::hypot(dx, dy);
+    std::vector<double> d(mask.size(), infinity);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) d[i] = 0.0;
+    auto relax = [&](int r, int c, int rr, int cc, double step) {
+      if (rr < 0 || rr >= ny || cc < 0 || cc >= nx) return;
+      double& here = d[static_cast<std::size_t>(r) * nx + c];
+      here = std::min(here, d[static_cast<std::size_t>(rr) * nx + cc] + step);
+    };
+    for (int r = 0; r < ny; ++r)
+      for (int c = 0; c < nx; ++c) {
+        relax(r, c, r - 1, c - 1, dd), relax(r, c, r - 1, c, dy), relax(r, c, r - 1, c + 1, dd), relax(r, c, r, c - 1, dx);
+      }
+    for (int r = ny - 1; r >= 0; --r)
+      for (int c = nx - 1; c >= 0; --c) {
+        relax(r, c, r + 1, c + 1, dd), relax(r, c, r + 1, c, dy), relax(r, c, r + 1, c - 1, dd), relax(r, c, r, c + 1, dx);
+      }
+    return d;
+  }
+
+  std::array<double, 6> gt_;
+  int columns_, rows_;
+  std::array<double, 2> origin_;
+  std::vector<double> size_;
+};
+
+// ---------------------------------------------------------------------------------------
+// 1. The plan triangulation of the AOI, with the dam footprint's edges as mesh edges.
+struct PlanMesh {
+  std::vector<std::array<double, 2>> xy;        // local coordinates
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<char> in_dam;                     // per triangle
+};
+
+PlanMesh mesh_plan(const std::array<double, 4>& aoi_local, const std::vector<Ring>& dam_local,
+                   std::shared_ptr<const SizeField> size) {
+  gmsh::model::add("plan");
+  namespace geo = gmsh::model::geo;
+  auto add_loop = [](const Ring& ring) {
+    std::vector<int> points, lines;
+    for (const auto& p : ring) points.push_back(geo::addPoint(p[0], p[1], 0.0));
+    for (std::size_t i = 0; i < points.size(); ++i)
+      lines.push_back(geo::addLine(points[i], points[(i + 1) % points.size()]));
+    return geo::addCurveLoop(lines);
+  };
+  const Ring outer = {{aoi_local[0], aoi_local[1]}, {aoi_local[2], aoi_local[1]}, {aoi_local[2], aoi_local[3]},
+                      {aoi_local[0], aoi_local[3]}};
+  std::vector<int> loops = {add_loop(outer)};
+  for (const auto& ring : dam_local) loops.push_back(add_loop(ring));
+  const int outside_dam = geo::addPlaneSurface(loops);
+  std::vector<int> dam_surfaces;
+  for (std::size_t i = 1; i < loops.size(); ++i) dam_surfaces.push_back(geo::addPlaneSurface({loops[i]}));
+  geo::synchronize();
+
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::model::mesh::setSizeCallback([size](int, int, double x, double y, double) { return size->at(x, y); });
+  gmsh::model::mesh::generate(2);
+  gmsh::model::mesh::removeSizeCallback();
+
+  PlanMesh plan;
+  std::vector<std::size_t> tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, true, false);
+  std::map<std::size_t, int> index_of;  // ordered by gmsh tag: deterministic numbering
+  for (std::size_t i = 0; i < tags.size(); ++i) index_of.emplace(tags[i], static_cast<int>(i));
+  std::vector<int> remap(tags.size());
+  int next = 0;
+  for (auto& [tag, i] : index_of) {
+    remap[i] = next++;
+    (void)tag;
+  }
+  plan.xy.resize(tags.size());
+  for (std::size_t i = 0; i < tags.size(); ++i) plan.xy[remap[i]] = {coords[3 * i], coords[3 * i + 1]};
+  auto add_triangles = [&](int surface, bool dam) {
+    std::vector<std::size_t> element_tags, node_tags;
+    gmsh::model::mesh::getElementsByType(2, element_tags, node_tags, surface);
+    for (std::size_t e = 0; e + 2 < node_tags.size(); e += 3) {
+      std::array<int, 3> t;
+      for (int k = 0; k < 3; ++k) t[k] = remap[index_of.at(node_tags[e + k])];
+      plan.triangles.push_back(t);
+      plan.in_dam.push_back(dam);
+    }
+  };
+  add_triangles(outside_dam, false);
+  for (int s : dam_surfaces) add_triangles(s, true);
+  gmsh::model::remove();
+  return plan;
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. Cutting the plan triangles along the shoreline and the slide's rim.
+struct PlanPoint {
+  double x, y;     // local
+  double dem;      // pre-failure surface (m)
+  double failure;  // sliding surface (m); >= dem outside the slide
+};
+
+enum LevelSet { water_level_set = 0, slide_level_set = 1 };
+
+struct PlanTriangle {
+  std::array<int, 3> p;
+  bool dam = false, wet = false, slide = false, lake = false;
+};
+
+class Cutter {
+ public:
+  Cutter(std::vector<PlanPoint>& points, double level) : points_(points), level_(level) {}
+
+  // phi > 0: under water (water level set), or inside the slide (slide level set).
+  double phi(int p, LevelSet ls) const {
+    return ls == water_level_set ? level_ - points_[p].dem : points_[p].dem - points_[p].failure;
+  }
+
+  // Splits the convex polygon `poly` into its phi >= 0 and phi <= 0 parts.
+  void clip(const std::vector<int>& poly, LevelSet ls, std::vector<int>& positive, std::vector<int>& negative) {
+    positive.clear();
+    negative.clear();
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const int a = poly[i], b = poly[(i + 1) % poly.size()];
+      const double fa = phi(a, ls), fb = phi(b, ls);
+      if (fa >= 0) positive.push_back(a);
+      if (fa <= 0) negative.push_back(a);
+      if ((fa > 0 && fb < 0) || (fa < 0 && fb > 0)) {
+        const int c = cut(a, b, ls);
+        positive.push_back(c);
+        negative.push_back(c);
+      }
+    }
+    if (positive.size() < 3) positive.clear();
+    if (negative.size() < 3) negative.clear();
+  }
+
+ private:
+  // The point where phi vanishes on segment (a, b), shared by both polygons that hold the
+  // segment: computed from the endpoints in a fixed order, and made exact (dem = level on the
+  // shoreline, failure = dem on the rim) so that top and bottom surfaces meet there.
+  int cut(int a, int b, LevelSet ls) {
+    const auto key = std::make_tuple(std::min(a, b), std::max(a, b), static_cast<int>(ls));
+    if (const auto it = cuts_.find(key); it != cuts_.end()) return it->second;
+    const int lo = std::get<0>(key), hi = std::get<1>(key);
+    const double flo = phi(lo, ls), fhi = phi(hi, ls);
+    const double s = flo / (flo - fhi);
+    const PlanPoint& p = points_[lo];
+    const PlanPoint& q = points_[hi];
+    PlanPoint c{p.x + s * (q.x - p.x), p.y + s * (q.y - p.y), p.dem + s * (q.dem - p.dem),
+                p.failure + s * (q.failure - p.failure)};
+    if (ls == water_level_set) c.dem = level_;
+    if (ls == slide_level_set) c.failure = c.dem;
+    points_.push_back(c);
+    const int id = static_cast<int>(points_.size()) - 1;
+    cuts_.emplace(key, id);
+    return id;
+  }
+
+  std::vector<PlanPoint>& points_;
+  double level_;
+  std::map<std::tuple<int, int, int>, int> cuts_;
+};
+
+// Cuts close to a vertex would make slivers: move the vertex onto the contour instead (its
+// DEM to the level, or its failure surface to the DEM), a change of at most `fraction` of the
+// elevation difference along the edge.
+void snap_to_contour(std::vector<PlanPoint>& points, const std::vector<PlanTriangle>& triangles, LevelSet ls,
+                     double level, double fraction) {
+  auto phi = [&](int p) { return ls == water_level_set ? level - points[p].dem : points[p].dem - points[p].failure; };
+  auto zero = [&](int p) {
+    if (ls == water_level_set)
+      points[p].dem = level;
+    else
+      points[p].failure = points[p].dem;
+  };
+  for (const auto& t : triangles) {
+    if (t.dam) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t.p[k], b = t.p[(k + 1) % 3];
+      const double fa = phi(a), fb = phi(b);
+      if (!((fa > 0 && fb < 0) || (fa < 0 && fb > 0))) continue;
+      const double s = fa / (fa - fb);
+      if (s < fraction)
+        zero(a);
+      else if (s > 1.0 - fraction)
+        zero(b);
+    }
+  }
+}
+
+double signed_area(const std::vector<PlanPoint>& pts, int a, int b, int c) {
+  return 0.5 * ((pts[b].x - pts[a].x) * (pts[c].y - pts[a].y) - (pts[c].x - pts[a].x) * (pts[b].y - pts[a].y));
+}
+
+// Splits every plan triangle into pieces and fan-triangulates them from an apex inside the
+// part (phi > 0), so that every triangle of a part has a vertex strictly inside it.
+std::vector<PlanTriangle> cut_triangles(const PlanMesh& plan, std::vector<PlanPoint>& points, double level,
+                                        bool has_water) {
+  std::vector<PlanTriangle> input;
+  for (std::size_t t = 0; t < plan.triangles.size(); ++t)
+    input.push_back({plan.triangles[t], plan.in_dam[t] != 0});
+  const double snap_fraction = 0.05;
+  if (has_water) snap_to_contour(points, input, water_level_set, level, snap_fraction);
+  snap_to_contour(points, input, slide_level_set, level, snap_fraction);
+
+  Cutter cutter(points, level);
+  std::vector<PlanTriangle> out;
+  std::vector<int> wet, dry, inside, outside;
+  for (const auto& t : input) {
+    if (t.dam) {
+      out.push_back(t);
+      continue;
+    }
+    std::vector<std::pair<std::vector<int>, bool>> by_water;
+    const std::vector<int> poly(t.p.begin(), t.p.end());
+    if (has_water) {
+      cutter.clip(poly, water_level_set, wet, dry);
+      if (!wet.empty()) by_water.emplace_back(wet, true);
+      if (!dry.empty()) by_water.emplace_back(dry, false);
+    } else {
+      by_water.emplace_back(poly, false);
+    }
+    for (const auto& [piece, is_wet_side] : by_water) {
+      cutter.clip(piece, slide_level_set, inside, outside);
+      for (const auto* part : {&inside, &outside}) {
+        if (part->empty()) continue;
+        const bool slide_side = part == &inside;
+        // Apex: a vertex strictly inside the most parts (slide and water), lowest index on ties.
+        auto score = [&](int p) {
+          return (slide_side && cutter.phi(p, slide_level_set) > 0 ? 2 : 0) +
+                 (is_wet_side && has_water && cutter.phi(p, water_level_set) > 0 ? 1 : 0);
+        };
+        std::size_t apex = 0;
+        for (std::size_t i = 1; i < part->size(); ++i)
+          if (score((*part)[i]) > score((*part)[apex])) apex = i;
+        const std::size_t m = part->size();
+        for (std::size_t i = 1; i + 1 < m; ++i) {
+          PlanTriangle pt;
+          pt.p = {(*part)[apex], (*part)[(apex + i) % m], (*part)[(apex + i + 1) % m]};
+          if (std::abs(signed_area(points, pt.p[0], pt.p[1], pt.p[2])) < 1e-10) continue;
+          bool strictly_wet = false, strictly_slide = false;
+          for (int p : pt.p) {
+            strictly_wet |= has_water && cutter.phi(p, water_level_set) > 0;
+            strictly_slide |= cutter.phi(p, slide_level_set) > 0;
+          }
+          pt.wet = is_wet_side && strictly_wet;
+          pt.slide = slide_side && strictly_slide;
+          out.push_back(pt);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// 3. Lake: flood fill of the wet triangles from the seed, across shared edges.
+using EdgeKey = std::pair<int, int>;
+EdgeKey edge_key(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+
+std::map<EdgeKey, std::vector<int>> edge_map(const std::vector<PlanTriangle>& triangles) {
+  std::map<EdgeKey, std::vector<int>> edges;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) edges[edge_key(triangles[t].p[k], triangles[t].p[(k + 1) % 3])].push_back(static_cast<int>(t));
+  return edges;
+}
+
+bool contains(const std::vector<PlanPoint>& pts, const PlanTriangle& t, double x, double y) {
+  auto side = [&](int a, int b) {
+    return (pts[b].x - pts[a].x) * (y - pts[a].y) - (x - pts[a].x) * (pts[b].y - pts[a].y);
+  };
+  const double s0 = side(t.p[0], t.p[1]), s1 = side(t.p[1], t.p[2]), s2 = side(t.p[2], t.p[0]);
+  return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+void fill_lake(std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
+               const std::map<EdgeKey, std::vector<int>>& edges, double seed_x, double seed_y, double search_radius) {
+  int start = -1;
+  double best = search_radius;
+  for (std::size_t t = 0; t < triangles.size() && start < 0; ++t)
+    if (triangles[t].wet && contains(pts, triangles[t], seed_x, seed_y)) start = static_cast<int>(t);
+  if (start < 0) {
+    // The seed lies on a piece the plan mesh sees as dry (near the shore): nearest wet piece.
+    int nearest = -1;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      if (!triangles[t].wet) continue;
+      const auto& p = triangles[t].p;
+      const double cx = (pts[p[0]].x + pts[p[1]].x + pts[p[2]].x) / 3.0;
+      const double cy = (pts[p[0]].y + pts[p[1]].y + pts[p[2]].y) / 3.0;
+      const double d = std::hypot(cx - seed_x, cy - seed_y);
+      if (d < best) best = d, nearest = static_cast<int>(t);
+    }
+    start = nearest;
+  }
+  if (start < 0) throw std::runtime_error("the plan mesh has no wet triangle near the reservoir seed");
+  std::deque<int> queue{start};
+  triangles[start].lake = true;
+  while (!queue.empty()) {
+    const int t = queue.front();
+    queue.pop_front();
+    for (int k = 0; k < 3; ++k)
+      for (int n : edges.at(edge_key(triangles[t].p[k], triangles[t].p[(k + 1) % 3])))
+        if (!triangles[n].lake && triangles[n].wet) {
+          triangles[n].lake = true;
+          queue.push_back(n);
+        }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Closed shells in 3D. Nodes are (plan point, elevation) pairs, so surfaces that meet at a
+// point and an elevation share the node.
+enum Surface {
+  basal_surface,      // failure surface under the slide             -> basal
+  lake_bed,           // terrain under the lake (outside the slide)   -> terrain
+  dry_terrain,        // terrain elsewhere                            -> terrain
+  slide_lake_contact, // DEM over the submerged slide: slide top = lake bed (internal)
+  slide_top,          // DEM over the emerged slide (free surface)
+  lake_top,           // reservoir level (free surface)
+  dam_wet,            // dam faces below the level, against the lake  -> dam
+  dam_dry,            // the rest of the dam                          -> dam
+  dam_slide,          // dam faces against the slide                  -> dam
+  lake_wall,          // where the AOI cuts the lake                  -> wall
+  slide_wall,         // where the AOI cuts the slide                 -> wall
+  surface_count
+};
+
+using Tri = std::array<int, 3>;
+
+class ShellBuilder {
+ public:
+  ShellBuilder(const std::vector<PlanPoint>& points, const SizeField& size) : points_(points), size_(size), columns_(points.size()) {}
+
+  int node(int p, double z) {
+    auto& column = columns_[p];
+    if (const auto it = column.find(z); it != column.end()) return it->second;
+    const int id = static_cast<int>(xyz_.size() / 3);
+    xyz_.insert(xyz_.end(), {points_[p].x, points_[p].y, z});
+    column.emplace(z, id);
+    return id;
+  }
+
+  // Vertical wall on plan edge (a, b) between [lo_a, hi_a] and [lo_b, hi_b]: both columns
+  // are divided into steps of about the local mesh size and zipped by elevation.
+  void wall(int a, double lo_a, double hi_a, int b, double lo_b, double hi_b, std::vector<Tri>& out) {
+    if (hi_a - lo_a <= 0.0 && hi_b - lo_b <= 0.0) return;
+    const auto ca = column(a, lo_a, hi_a), cb = column(b, lo_b, hi_b);
+    std::size_t i = 0, j = 0;
+    while (i + 1 < ca.size() || j + 1 < cb.size()) {
+      const bool advance_a = j + 1 >= cb.size() || (i + 1 < ca.size() && z(ca[i + 1]) <= z(cb[j + 1]));
+      if (advance_a) {
+        out.push_back({ca[i], ca[i + 1], cb[j]});
+        ++i;
+      } else {
+        out.push_back({ca[i], cb[j + 1], cb[j]});
+        ++j;
+      }
+    }
+  }
+
+  const std::vector<double>& xyz() const { return xyz_; }
+  double z(int node) const { return xyz_[3 * node + 2]; }
+
+ private:
+  std::vector<int> column(int p, double lo, double hi) {
+    if (hi - lo <= 0.0) return {node(p, lo)};
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / size_.at(points_[p].x, points_[p].y) - 1e-9)));
+    std::vector<int> nodes;
+    for (int k = 0; k <= n; ++k) nodes.push_back(node(p, k == n ? hi : lo + (hi - lo) * k / n));
+    return nodes;
+  }
+
+  const std::vector<PlanPoint>& points_;
+  const SizeField& size_;
+  std::vector<std::map<double, int>> columns_;
+  std::vector<double> xyz_;
+};
+
+struct Shells {
+  std::vector<double> xyz;
+  std::array<std::vector<Tri>, surface_count> surfaces;
+};
+
+Shells build_shells(const std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
+                    const std::map<EdgeKey, std::vector<int>>& edges, double level, double crest,
+                    const SizeField& size) {
+  ShellBuilder b(pts, size);
+  Shells s;
+  auto post = [&](int p) { return std::min(pts[p].dem, pts[p].failure); };  // post-failure terrain
+  auto dam_top = [&](int p) { return std::max(crest, pts[p].dem); };
+  for (const auto& t : triangles) {
+    const auto [p0, p1, p2] = t.p;
+    auto tri = [&](auto elevation) { return Tri{b.node(p0, elevation(p0)), b.node(p1, elevation(p1)), b.node(p2, elevation(p2))}; };
+    auto dem = [&](int p) { return pts[p].dem; };
+    if (t.dam) {
+      s.surfaces[dam_dry].push_back(tri(dam_top));
+      continue;
+    }
+    s.surfaces[t.slide ? basal_surface : t.lake ? lake_bed : dry_terrain].push_back(tri(post));
+    if (t.slide) s.surfaces[t.lake ? slide_lake_contact : slide_top].push_back(tri(dem));
+    if (t.lake) s.surfaces[lake_top].push_back(tri([&](int) { return level; }));
+  }
+  // Walls along the plan edges where a part ends without its column closing (AOI, dam).
+  for (const auto& [key, owners] : edges) {
+    const int a = key.first, c = key.second;
+    const PlanTriangle* first = &triangles[owners[0]];
+    const PlanTriangle* second = owners.size() > 1 ? &triangles[owners[1]] : nullptr;
+    const PlanTriangle* dam = first->dam ? first : (second && second->dam ? second : nullptr);
+    const PlanTriangle* other = dam == first ? second : first;
+    if (dam) {
+      if (other == nullptr || other->dam) continue;  // inside the dam (footprint inside the AOI)
+      // Dam face on this edge, from the post-failure terrain to the crest, split at the DEM
+      // (top of a slide) and at the level (top of the lake) so that the lake's and the
+      // slide's faces against the dam are exactly the dam's triangles there.
+      const double wa = other->lake ? std::max(pts[a].dem, level) : pts[a].dem;
+      const double wc = other->lake ? std::max(pts[c].dem, level) : pts[c].dem;
+      b.wall(a, post(a), pts[a].dem, c, post(c), pts[c].dem, s.surfaces[other->slide ? dam_slide : dam_dry]);
+      b.wall(a, pts[a].dem, wa, c, pts[c].dem, wc, s.surfaces[other->lake ? dam_wet : dam_dry]);
+      b.wall(a, wa, dam_top(a), c, wc, dam_top(c), s.surfaces[dam_dry]);
+      continue;
+    }
+    for (const PlanTriangle* t : {first, second}) {
+      if (!t) continue;
+      const PlanTriangle* across = t == first ? second : first;
+      if (t->lake && !(across && across->lake) && (level > pts[a].dem || level > pts[c].dem))
+        b.wall(a, pts[a].dem, level, c, pts[c].dem, level, s.surfaces[lake_wall]);
+      if (t->slide && !(across && across->slide) && (pts[a].failure < pts[a].dem || pts[c].failure < pts[c].dem))
+        b.wall(a, pts[a].failure, pts[a].dem, c, pts[c].failure, pts[c].dem, s.surfaces[slide_wall]);
+    }
+  }
+  s.xyz = b.xyz();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. gmsh: discrete surfaces, volumes bounded by them, tetrahedra, physical groups.
+void mesh_volumes(const Shells& shells, const PartSizes& sizes, std::shared_ptr<const SizeField> size_field) {
+  gmsh::model::add("terrain");
+  const std::size_t node_count = shells.xyz.size() / 3;
+  std::vector<int> owner(node_count, -1);
+  for (int s = 0; s < surface_count; ++s)
+    for (const auto& t : shells.surfaces[s])
+      for (int n : t)
+        if (owner[n] < 0) owner[n] = s;
+  std::size_t element_tag = 1;
+  for (int s = 0; s < surface_count; ++s) {
+    if (shells.surfaces[s].empty()) continue;
+    gmsh::model::addDiscreteEntity(2, s + 1);
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords;
+    for (std::size_t n = 0; n < node_count; ++n)
+      if (owner[n] == s) {
+        node_tags.push_back(n + 1);
+        coords.insert(coords.end(), {shells.xyz[3 * n], shells.xyz[3 * n + 1], shells.xyz[3 * n + 2]});
+      }
+    gmsh::model::mesh::addNodes(2, s + 1, node_tags, coords);
+  }
+  for (int s = 0; s < surface_count; ++s) {
+    if (shells.surfaces[s].empty()) continue;
+    std::vector<std::size_t> tags, nodes;
+    for (const auto& t : shells.surfaces[s]) {
+      tags.push_back(element_tag++);
+      for (int n : t) nodes.push_back(static_cast<std::size_t>(n) + 1);
+    }
+    gmsh::model::mesh::addElementsByType(s + 1, 2, tags, nodes);
+  }
+  auto present = [&](std::initializer_list<Surface> list) {
+    std::vector<int> tags;
+    for (Surface s : list)
+      if (!shells.surfaces[s].empty()) tags.push_back(s + 1);
+    return tags;
+  };
+  namespace geo = gmsh::model::geo;
+  const auto slide_shell = present({basal_surface, slide_lake_contact, slide_top, slide_wall, dam_slide});
+  const auto lake_shell = present({lake_bed, slide_lake_contact, lake_top, dam_wet, lake_wall});
+  int slide_volume = -1, lake_volume = -1;
+  if (!shells.surfaces[basal_surface].empty()) slide_volume = geo::addVolume({geo::addSurfaceLoop(slide_shell)});
+  if (!shells.surfaces[lake_top].empty()) lake_volume = geo::addVolume({geo::addSurfaceLoop(lake_shell)});
+  geo::synchronize();
+
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay: serial and deterministic
+  gmsh::model::mesh::setSizeCallback([=](int dim, int tag, double x, double y, double) {
+    const double plan = size_field->at(x, y);
+    if (dim == 3) return std::min(plan, tag == slide_volume ? sizes.landslide : sizes.water);
+    return plan;
+  });
+  gmsh::model::mesh::generate(3);
+  gmsh::model::mesh::removeSizeCallback();
+
+  auto group = [](int dim, const std::vector<int>& tags, const char* name) {
+    if (tags.empty()) return;
+    const int g = gmsh::model::addPhysicalGroup(dim, tags);
+    gmsh::model::setPhysicalName(dim, g, name);
+  };
+  if (slide_volume > 0) group(3, {slide_volume}, "landslide");
+  if (lake_volume > 0) group(3, {lake_volume}, "water");
+  group(2, present({lake_bed, dry_terrain}), "terrain");
+  group(2, present({basal_surface}), "basal");
+  group(2, present({dam_wet, dam_dry, dam_slide}), "dam");
+  group(2, present({lake_wall, slide_wall}), "wall");
+}
+
+// Mesh-versus-DEM elevation error at the DEM cell centres: the mesh's pre-failure surface
+// (terrain, slide top, lake bed) interpolated linearly on its plan triangles.
+std::pair<double, double> elevation_error(const std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
+                                          const TerrainInputs& in, const RasterAnalysis& rasters) {
+  const auto& g = in.dem;
+  const auto origin = in.georef.origin;
+  double sum_sq = 0.0, max_error = 0.0;
+  std::size_t count = 0;
+  for (const auto& t : triangles) {
+    if (t.dam) continue;
+    const auto& a = pts[t.p[0]];
+    const auto& b = pts[t.p[1]];
+    const auto& c = pts[t.p[2]];
+    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (std::abs(det) < 1e-12) continue;
+    const double xmin = std::min({a.x, b.x, c.x}) + origin[0], xmax = std::max({a.x, b.x, c.x}) + origin[0];
+    const double ymin = std::min({a.y, b.y, c.y}) + origin[1], ymax = std::max({a.y, b.y, c.y}) + origin[1];
+    const int c0 = std::max(0, static_cast<int>(std::ceil((xmin - g.grid.geotransform[0]) / g.cell_width() - 0.5)));
+    const int c1 = std::min(g.grid.columns - 1, static_cast<int>(std::floor((xmax - g.grid.geotransform[0]) / g.cell_width() - 0.5)));
+    const int r0 = std::max(0, static_cast<int>(std::ceil((g.grid.geotransform[3] - ymax) / g.cell_height() - 0.5)));
+    const int r1 = std::min(g.grid.rows - 1, static_cast<int>(std::floor((g.grid.geotransform[3] - ymin) / g.cell_height() - 0.5)));
+    for (int r = r0; r <= r1; ++r)
+      for (int col = c0; col <= c1; ++col) {
+        const std::size_t i = static_cast<std::size_t>(r) * g.grid.columns + col;
+        if (!rasters.in_aoi[i] || rasters.dam[i]) continue;
+        const auto centre = g.centre(col, r);
+        const double x = centre[0] - origin[0], y = centre[1] - origin[1];
+        // Barycentric coordinates; a centre on a shared edge is counted once per triangle (rare).
+        const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / det;
+        const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / det;
+        const double l0 = 1.0 - l1 - l2;
+        if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+        const double e = l0 * a.dem + l1 * b.dem + l2 * c.dem - g.values[i];
+        sum_sq += e * e;
+        max_error = std::max(max_error, std::abs(e));
+        ++count;
+      }
+  }
+  return {count ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0, max_error};
+}
+
+}  // namespace
+
+nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, const TerrainInputs& in,
+                                          const RasterAnalysis& rasters, const std::filesystem::path& msh) {
+  const PartSizes sizes = part_sizes(config.mesh);
+  const auto origin = in.georef.origin;
+  const auto& aoi = in.georef.aoi;
+  auto size_field = std::make_shared<const SizeField>(in.dem, rasters, sizes, origin);
+  const std::array<double, 4> aoi_local = {aoi[0] - origin[0], aoi[1] - origin[1], aoi[2] - origin[0], aoi[3] - origin[1]};
+  std::vector<Ring> dam_local = in.dam;
+  for (auto& ring : dam_local)
+    for (auto& p : ring) p = {p[0] - origin[0], p[1] - origin[1]};
+
+  GmshSession session;
+  const PlanMesh plan = mesh_plan(aoi_local, dam_local, size_field);
+
+  std::vector<PlanPoint> points;
+  points.reserve(plan.xy.size() * 2);
+  for (const auto& p : plan.xy) {
+    const double x = p[0] + origin[0], y = p[1] + origin[1];
+    const double dem = in.dem.sample(x, y);
+    points.push_back({p[0], p[1], dem, std::max(in.failure.sample(x, y), -1e30)});
+  }
+  const bool has_water = config.reservoir.has_value() && rasters.lake_area > 0.0;
+  const double level = has_water ? config.reservoir->level : 0.0;
+  auto triangles = cut_triangles(plan, points, level, has_water);
+  const auto edges = edge_map(triangles);
+  if (has_water) {
+    const auto seed = in.georef.to_local(config.reservoir->seed[0], config.reservoir->seed[1]);
+    fill_lake(triangles, points, edges, seed[0], seed[1], 4.0 * sizes.water);
+  }
+  const double crest = config.dam ? config.dam->crest : 0.0;
+  const Shells shells = build_shells(triangles, points, edges, level, crest, *size_field);
+  mesh_volumes(shells, sizes, size_field);
+  const MeshStatistics stats = collect_mesh_statistics();
+  session.write_msh_atomically(msh.string());
+
+  const auto [rms, max_error] = elevation_error(triangles, points, in, rasters);
+  nlohmann::ordered_json report;
+  report["plan_triangles"] = triangles.size();
+  report["elevation_error"] = {{"rms", std::round(rms * 1000.0) / 1000.0},
+                               {"max", std::round(max_error * 1000.0) / 1000.0},
+                               {"what", "mesh pre-failure surface vs DEM at the DEM cell centres (m)"}};
+  report["mesh"] = statistics_json(stats);
+  return report;
+}
+
+}  // namespace slidewave::preproc

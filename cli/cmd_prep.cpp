@@ -1,17 +1,25 @@
-// slidewave prep: first stub. The preprocessing owner replaces these bodies.
+// slidewave prep: case.toml -> build/mesh.msh, build/georef.json, build/prep_report.json.
+// The work is in preproc/ (prep.hpp); this file maps it onto the command line.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/commands.hpp"
+#include "formats/atomic_file.hpp"
+#include "preproc/prep.hpp"
 
 namespace slidewave::cli {
 
-int cmd_prep(const formats::CaseConfig& /*config*/, const GlobalOptions& /*options*/) {
-  spdlog::error("prep: not available in this version");
-  return 1;
+int cmd_prep(const formats::CaseConfig& config, const GlobalOptions& options) {
+  // Input problems are thrown as formats::InputError (exit 3) before any meshing starts.
+  spdlog::info("prep: {}", config.case_file.string());
+  const auto outcome = preproc::run_prep(config, options.overwrite ? formats::Overwrite::allow : formats::Overwrite::forbid);
+  fmt::print("{}", outcome.summary);
+  spdlog::info("prep: wrote {} and {}", outcome.mesh.string(), outcome.report.string());
+  return 0;
 }
 
-std::vector<formats::Diagnostic> check_inputs(const formats::CaseConfig& /*config*/) {
-  return {};
+std::vector<formats::Diagnostic> check_inputs(const formats::CaseConfig& config) {
+  return preproc::check_prep_inputs(config);
 }
 
 }  // namespace slidewave::cli

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "formats/atomic_file.hpp"
 #include "formats/errors.hpp"
 
 namespace slidewave::formats {
@@ -52,15 +53,7 @@ Georef georef_from_json(const nlohmann::json& j, const std::filesystem::path& so
 }
 
 void write_georef(const Georef& georef, const std::filesystem::path& path) {
-  std::filesystem::path partial = path;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + partial.string());
-    out << to_json(georef).dump(2) << "\n";
-    if (!out.flush()) throw std::runtime_error("error while writing " + partial.string());
-  }
-  std::filesystem::rename(partial, path);
+  atomic_write_text(path, to_json(georef).dump(2) + "\n", Overwrite::allow);
 }
 
 Georef read_georef(const std::filesystem::path& path) {

@@ -1,6 +1,5 @@
 #include "preproc/gmsh_session.hpp"
 
-#include "preproc/atomic_output.hpp"
 
 namespace slidewave::preproc {
 
@@ -30,13 +29,14 @@ std::vector<std::string> GmshSession::errors() const {
   return errors;
 }
 
-void GmshSession::write_msh_atomically(const std::string& final_path) const {
+void GmshSession::write_msh_atomically(const std::filesystem::path& target, formats::Overwrite overwrite) const {
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
   gmsh::option::setNumber("Mesh.Binary", 0);
   gmsh::option::setNumber("Mesh.SaveAll", 0);
   gmsh::option::setNumber("Mesh.SaveParametric", 0);
-  gmsh::write(partial_path(final_path).string());
-  commit_partial(final_path);
+  formats::atomic_write(target, overwrite, [](const std::filesystem::path& temporary) {
+    gmsh::write(temporary.string());  // the temporary keeps the .msh extension gmsh needs
+  });
 }
 
 }  // namespace slidewave::preproc

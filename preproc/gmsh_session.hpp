@@ -5,6 +5,9 @@
 
 #include <gmsh.h>
 
+#include "formats/atomic_file.hpp"
+
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -27,8 +30,9 @@ class GmshSession {
   // Errors gmsh logged since the session started (its exceptions carry little text).
   std::vector<std::string> errors() const;
 
-  // MSH 4.1 ASCII, only elements of physical groups (DESIGN.md: mesh.msh), written atomically.
-  void write_msh_atomically(const std::string& final_path) const;
+  // MSH 4.1 ASCII, only elements of physical groups (DESIGN.md: mesh.msh), written to a
+  // temporary name and renamed when complete.
+  void write_msh_atomically(const std::filesystem::path& target, formats::Overwrite overwrite) const;
 };
 
 }  // namespace slidewave::preproc

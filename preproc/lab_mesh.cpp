@@ -37,8 +37,8 @@ void require_named_part_groups(const std::filesystem::path& geo, int dimension) 
 
 }  // namespace
 
-MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension,
-                             const std::filesystem::path& msh) {
+MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension, const std::filesystem::path& msh,
+                             formats::Overwrite overwrite) {
   if (dimension != 2 && dimension != 3)
     throw InputError(Diagnostic{geo, 0, "geometry.dimension", fmt::format("must be 2 or 3 (got {})", dimension)});
   if (!std::filesystem::is_regular_file(geo))
@@ -68,8 +68,7 @@ MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension,
       throw InputError(Diagnostic{geo, 0, "geometry.geo",
                                   fmt::format("physical {} group \"{}\" has no elements after meshing",
                                               part_kind(dimension), g.name)});
-  if (msh.has_parent_path()) std::filesystem::create_directories(msh.parent_path());
-  session.write_msh_atomically(msh.string());
+  session.write_msh_atomically(msh, overwrite);
   return stats;
 }
 

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "formats/atomic_file.hpp"
+
 #include "preproc/mesh_statistics.hpp"
 
 namespace slidewave::preproc {
@@ -12,7 +14,7 @@ namespace slidewave::preproc {
 // Opens `geo`, meshes it in `dimension` (2 or 3), checks that it has at least one named
 // physical group of that dimension with elements, and writes MSH 4.1 ASCII to `msh`
 // atomically. Throws formats::InputError (naming the .geo) for unreadable files or missing groups.
-MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension,
-                             const std::filesystem::path& msh);
+MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension, const std::filesystem::path& msh,
+                             formats::Overwrite overwrite = formats::Overwrite::allow);
 
 }  // namespace slidewave::preproc

@@ -59,7 +59,7 @@ const GroupStatistics* MeshStatistics::find(const std::string& name) const {
 MeshStatistics collect_mesh_statistics() {
   std::vector<std::size_t> node_tags;
   std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, true, false);
+  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);  // each node once
   std::unordered_map<std::size_t, std::size_t> index_of;
   index_of.reserve(node_tags.size());
   for (std::size_t i = 0; i < node_tags.size(); ++i) index_of.emplace(node_tags[i], i);

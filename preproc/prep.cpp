@@ -6,7 +6,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "preproc/atomic_output.hpp"
 #include "preproc/lab_mesh.hpp"
 #include "preproc/prep_report.hpp"
 #include "preproc/terrain_prep.hpp"
@@ -33,24 +32,31 @@ std::vector<formats::Diagnostic> check_prep_inputs(const formats::CaseConfig& co
   return check_terrain_inputs(config);
 }
 
-PrepOutcome run_prep(const formats::CaseConfig& config) {
+PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overwrite) {
   const auto start = std::chrono::steady_clock::now();
   if (auto problems = check_prep_inputs(config); !problems.empty()) throw formats::InputError(std::move(problems));
 
   const auto out_dir = build_dir(config);
-  std::filesystem::create_directories(out_dir);
   PrepOutcome outcome{out_dir / "mesh.msh", out_dir / "prep_report.json", {}};
+  const auto georef = out_dir / "georef.json";
+  formats::check_writable(config.geometry ? std::vector{outcome.mesh, outcome.report}
+                                          : std::vector{outcome.mesh, georef, outcome.report},
+                          overwrite);
 
   nlohmann::ordered_json report;
-  if (config.geometry) {
-    const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh);
-    report = lab_report_json(config, stats);
-  } else {
-    report = prepare_terrain_mesh(config, outcome.mesh, out_dir / "georef.json");
+  try {
+    if (config.geometry) {
+      const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh, overwrite);
+      report = lab_report_json(config, stats);
+    } else {
+      report = prepare_terrain_mesh(config, outcome.mesh, georef, overwrite);
+    }
+  } catch (const std::string& gmsh_error) {  // gmsh 4.8 throws its last error message
+    throw std::runtime_error("gmsh: " + gmsh_error);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["time_seconds"] = std::round(seconds * 100.0) / 100.0;
-  write_text_atomically(outcome.report, report.dump(2) + "\n");
+  formats::atomic_write_text(outcome.report, report.dump(2) + "\n", overwrite);
   outcome.summary = report_summary(report);
   return outcome;
 }

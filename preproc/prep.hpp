@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/atomic_file.hpp"
 #include "formats/case_config.hpp"
 #include "formats/errors.hpp"
 
@@ -23,7 +24,8 @@ std::vector<formats::Diagnostic> check_prep_inputs(const formats::CaseConfig& co
 
 // Runs prep. Throws formats::InputError (exit 3) before any long work when the inputs are
 // invalid, std::runtime_error (exit 1) when meshing fails.
-PrepOutcome run_prep(const formats::CaseConfig& config);
+// Existing outputs are replaced only with Overwrite::allow (checked before any work).
+PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overwrite);
 
 // The folder prep writes to: <case_dir>/build.
 std::filesystem::path build_dir(const formats::CaseConfig& config);

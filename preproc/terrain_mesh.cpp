@@ -14,6 +14,7 @@
 #include "preproc/gmsh_session.hpp"
 #include "preproc/mesh_statistics.hpp"
 #include "preproc/prep_report.hpp"
+#include "preproc/raster_fit.hpp"
 
 namespace slidewave::preproc {
 namespace {
@@ -124,7 +125,7 @@ PlanMesh mesh_plan(const std::array<double, 4>& aoi_local, const std::vector<Rin
   PlanMesh plan;
   std::vector<std::size_t> tags;
   std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, true, false);
+  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, false, false);  // each node once
   std::map<std::size_t, int> index_of;  // ordered by gmsh tag: deterministic numbering
   for (std::size_t i = 0; i < tags.size(); ++i) index_of.emplace(tags[i], static_cast<int>(i));
   std::vector<int> remap(tags.size());
@@ -190,8 +191,16 @@ class Cutter {
         negative.push_back(c);
       }
     }
-    if (positive.size() < 3) positive.clear();
-    if (negative.size() < 3) negative.clear();
+    // A side is kept only if phi is non-zero somewhere on it, so that a polygon on which phi
+    // vanishes identically (a failure surface equal to the DEM outside the slide, a flat DEM
+    // at the level) is not emitted twice; it then belongs to the outside.
+    auto strictly = [&](const std::vector<int>& side, double sign) {
+      return std::any_of(side.begin(), side.end(), [&](int p) { return sign * phi(p, ls) > 0; });
+    };
+    const bool keep_positive = positive.size() >= 3 && strictly(positive, 1.0);
+    const bool keep_negative = negative.size() >= 3 && (strictly(negative, -1.0) || !keep_positive);
+    if (!keep_positive) positive.clear();
+    if (!keep_negative) negative.clear();
   }
 
  private:
@@ -255,13 +264,20 @@ double signed_area(const std::vector<PlanPoint>& pts, int a, int b, int c) {
 // Splits every plan triangle into pieces and fan-triangulates them from an apex inside the
 // part (phi > 0), so that every triangle of a part has a vertex strictly inside it.
 std::vector<PlanTriangle> cut_triangles(const PlanMesh& plan, std::vector<PlanPoint>& points, double level,
-                                        bool has_water) {
+                                        bool has_water, const SizeField& size) {
   std::vector<PlanTriangle> input;
   for (std::size_t t = 0; t < plan.triangles.size(); ++t)
     input.push_back({plan.triangles[t], plan.in_dam[t] != 0});
   const double snap_fraction = 0.05;
   if (has_water) snap_to_contour(points, input, water_level_set, level, snap_fraction);
   snap_to_contour(points, input, slide_level_set, level, snap_fraction);
+  // A column thinner than a small fraction of the element size would make top and bottom
+  // facets nearly coplanar, which the 3D mesher takes for overlapping facets: no column there.
+  for (auto& p : points) {
+    const double thin = 0.02 * size.at(p.x, p.y);
+    if (has_water && level - p.dem > 0.0 && level - p.dem < thin) p.dem = level;
+    if (p.dem - p.failure > 0.0 && p.dem - p.failure < thin) p.failure = p.dem;
+  }
 
   Cutter cutter(points, level);
   std::vector<PlanTriangle> out;
@@ -565,49 +581,39 @@ void mesh_volumes(const Shells& shells, const PartSizes& sizes, std::shared_ptr<
 
 // Mesh-versus-DEM elevation error at the DEM cell centres: the mesh's pre-failure surface
 // (terrain, slide top, lake bed) interpolated linearly on its plan triangles.
-std::pair<double, double> elevation_error(const std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
-                                          const TerrainInputs& in, const RasterAnalysis& rasters) {
+struct ElevationError {
+  double rms = 0.0, max = 0.0;
+  std::array<double, 2> max_at{};  // CRS coordinates of the worst cell centre
+};
+
+ElevationError elevation_error(const std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
+                              const TerrainInputs& in, const RasterAnalysis& rasters) {
   const auto& g = in.dem;
-  const auto origin = in.georef.origin;
-  double sum_sq = 0.0, max_error = 0.0;
+  double sum_sq = 0.0;
   std::size_t count = 0;
+  ElevationError result;
   for (const auto& t : triangles) {
     if (t.dam) continue;
-    const auto& a = pts[t.p[0]];
-    const auto& b = pts[t.p[1]];
-    const auto& c = pts[t.p[2]];
-    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    if (std::abs(det) < 1e-12) continue;
-    const double xmin = std::min({a.x, b.x, c.x}) + origin[0], xmax = std::max({a.x, b.x, c.x}) + origin[0];
-    const double ymin = std::min({a.y, b.y, c.y}) + origin[1], ymax = std::max({a.y, b.y, c.y}) + origin[1];
-    const int c0 = std::max(0, static_cast<int>(std::ceil((xmin - g.grid.geotransform[0]) / g.cell_width() - 0.5)));
-    const int c1 = std::min(g.grid.columns - 1, static_cast<int>(std::floor((xmax - g.grid.geotransform[0]) / g.cell_width() - 0.5)));
-    const int r0 = std::max(0, static_cast<int>(std::ceil((g.grid.geotransform[3] - ymax) / g.cell_height() - 0.5)));
-    const int r1 = std::min(g.grid.rows - 1, static_cast<int>(std::floor((g.grid.geotransform[3] - ymin) / g.cell_height() - 0.5)));
-    for (int r = r0; r <= r1; ++r)
-      for (int col = c0; col <= c1; ++col) {
-        const std::size_t i = static_cast<std::size_t>(r) * g.grid.columns + col;
-        if (!rasters.in_aoi[i] || rasters.dam[i]) continue;
-        const auto centre = g.centre(col, r);
-        const double x = centre[0] - origin[0], y = centre[1] - origin[1];
-        // Barycentric coordinates; a centre on a shared edge is counted once per triangle (rare).
-        const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / det;
-        const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / det;
-        const double l0 = 1.0 - l1 - l2;
-        if (l0 < 0 || l1 < 0 || l2 < 0) continue;
-        const double e = l0 * a.dem + l1 * b.dem + l2 * c.dem - g.values[i];
-        sum_sq += e * e;
-        max_error = std::max(max_error, std::abs(e));
-        ++count;
-      }
+    const PlanPoint *a = &pts[t.p[0]], *b = &pts[t.p[1]], *c = &pts[t.p[2]];
+    for_cells_in_triangle(g, in.georef.origin, {a->x, a->y}, {b->x, b->y}, {c->x, c->y},
+                          [&](int col, int row, double l0, double l1, double l2) {
+                            const std::size_t i = static_cast<std::size_t>(row) * g.grid.columns + col;
+                            if (!rasters.in_aoi[i] || rasters.dam[i]) return;
+                            const double e = l0 * a->dem + l1 * b->dem + l2 * c->dem - g.values[i];
+                            sum_sq += e * e;
+                            ++count;
+                            if (std::abs(e) > result.max) result.max = std::abs(e), result.max_at = g.centre(col, row);
+                          });
   }
-  return {count ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0, max_error};
+  result.rms = count ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0;
+  return result;
 }
 
 }  // namespace
 
 nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, const TerrainInputs& in,
-                                          const RasterAnalysis& rasters, const std::filesystem::path& msh) {
+                                          const RasterAnalysis& rasters, const std::filesystem::path& msh,
+                                          formats::Overwrite overwrite) {
   const PartSizes sizes = part_sizes(config.mesh);
   const auto origin = in.georef.origin;
   const auto& aoi = in.georef.aoi;
@@ -620,16 +626,26 @@ nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, con
   GmshSession session;
   const PlanMesh plan = mesh_plan(aoi_local, dam_local, size_field);
 
-  std::vector<PlanPoint> points;
-  points.reserve(plan.xy.size() * 2);
-  for (const auto& p : plan.xy) {
-    const double x = p[0] + origin[0], y = p[1] + origin[1];
-    const double dem = in.dem.sample(x, y);
-    points.push_back({p[0], p[1], dem, std::max(in.failure.sample(x, y), -1e30)});
+  // Node elevations: the least-squares fit of the DEM (raster_fit.hpp) and, under it, the
+  // slide thickness sampled at the node (bilinear). Sampling the thickness rather than fitting
+  // it keeps the slide's rim where the rasters put it: a fit of a thickness that drops to zero
+  // with a kink overshoots inside the rim (measured: +1.7 % slide volume on Tujunga at 40 m,
+  // against +0.2 % sampled).
+  const std::size_t node_count = plan.xy.size();
+  std::vector<double> dem_sampled(node_count), thickness(node_count);
+  for (std::size_t i = 0; i < node_count; ++i) {
+    const double x = plan.xy[i][0] + origin[0], y = plan.xy[i][1] + origin[1];
+    dem_sampled[i] = in.dem.sample(x, y);
+    thickness[i] = dem_sampled[i] - in.failure.sample(x, y);
   }
+  const auto dem_fit = least_squares_fit(plan.xy, plan.triangles, in.dem, in.dem.values, origin, dem_sampled);
+  std::vector<PlanPoint> points;
+  points.reserve(node_count * 2);
+  for (std::size_t i = 0; i < node_count; ++i)
+    points.push_back({plan.xy[i][0], plan.xy[i][1], dem_fit[i], dem_fit[i] - thickness[i]});
   const bool has_water = config.reservoir.has_value() && rasters.lake_area > 0.0;
   const double level = has_water ? config.reservoir->level : 0.0;
-  auto triangles = cut_triangles(plan, points, level, has_water);
+  auto triangles = cut_triangles(plan, points, level, has_water, *size_field);
   const auto edges = edge_map(triangles);
   if (has_water) {
     const auto seed = in.georef.to_local(config.reservoir->seed[0], config.reservoir->seed[1]);
@@ -639,13 +655,14 @@ nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, con
   const Shells shells = build_shells(triangles, points, edges, level, crest, *size_field);
   mesh_volumes(shells, sizes, size_field);
   const MeshStatistics stats = collect_mesh_statistics();
-  session.write_msh_atomically(msh.string());
+  session.write_msh_atomically(msh, overwrite);
 
-  const auto [rms, max_error] = elevation_error(triangles, points, in, rasters);
+  const ElevationError error = elevation_error(triangles, points, in, rasters);
   nlohmann::ordered_json report;
   report["plan_triangles"] = triangles.size();
-  report["elevation_error"] = {{"rms", std::round(rms * 1000.0) / 1000.0},
-                               {"max", std::round(max_error * 1000.0) / 1000.0},
+  report["elevation_error"] = {{"rms", std::round(error.rms * 1000.0) / 1000.0},
+                               {"max", std::round(error.max * 1000.0) / 1000.0},
+                               {"max_at", {std::round(error.max_at[0] * 10.0) / 10.0, std::round(error.max_at[1] * 10.0) / 10.0}},
                                {"what", "mesh pre-failure surface vs DEM at the DEM cell centres (m)"}};
   report["mesh"] = statistics_json(stats);
   return report;

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/atomic_file.hpp"
 #include "formats/case_config.hpp"
 #include "preproc/raster_analysis.hpp"
 #include "preproc/terrain_inputs.hpp"
@@ -27,6 +28,7 @@ namespace slidewave::preproc {
 
 // Meshes and writes `msh`; returns the report's mesh part (statistics, elevation error).
 nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, const TerrainInputs& inputs,
-                                          const RasterAnalysis& rasters, const std::filesystem::path& msh);
+                                          const RasterAnalysis& rasters, const std::filesystem::path& msh,
+                                          formats::Overwrite overwrite);
 
 }  // namespace slidewave::preproc

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "formats/georef.hpp"
+
 #include "preproc/raster_analysis.hpp"
 #include "preproc/terrain_inputs.hpp"
 #include "preproc/terrain_mesh.hpp"
@@ -41,13 +43,13 @@ std::vector<formats::Diagnostic> check_terrain_inputs(const formats::CaseConfig&
 }
 
 nlohmann::ordered_json prepare_terrain_mesh(const formats::CaseConfig& config, const std::filesystem::path& msh,
-                                            const std::filesystem::path& georef_path) {
+                                            const std::filesystem::path& georef_path, formats::Overwrite overwrite) {
   std::vector<formats::Diagnostic> problems;
   const CheckedInputs c = load_and_check(config, problems);
   if (!problems.empty()) throw formats::InputError(std::move(problems));
 
-  nlohmann::ordered_json meshing = build_terrain_mesh(config, c.inputs, c.rasters, msh);
-  formats::write_georef(c.inputs.georef, georef_path);
+  nlohmann::ordered_json meshing = build_terrain_mesh(config, c.inputs, c.rasters, msh, overwrite);
+  formats::atomic_write_text(georef_path, formats::to_json(c.inputs.georef).dump(2) + "\n", overwrite);
 
   const auto& g = c.inputs.georef;
   nlohmann::ordered_json report;

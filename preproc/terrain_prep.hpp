@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "formats/atomic_file.hpp"
 #include "formats/case_config.hpp"
 #include "formats/errors.hpp"
 
@@ -17,6 +18,6 @@ std::vector<formats::Diagnostic> check_terrain_inputs(const formats::CaseConfig&
 // Writes `msh` and `georef`; returns the report (volumes, mesh, elevation error, CRS, AOI).
 // Throws InputError when the inputs are invalid.
 nlohmann::ordered_json prepare_terrain_mesh(const formats::CaseConfig& config, const std::filesystem::path& msh,
-                                            const std::filesystem::path& georef);
+                                            const std::filesystem::path& georef, formats::Overwrite overwrite);
 
 }  // namespace slidewave::preproc

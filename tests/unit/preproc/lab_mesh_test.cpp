@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "formats/errors.hpp"
-#include "preproc/atomic_output.hpp"
+#include "formats/atomic_file.hpp"
 #include "preproc/lab_mesh.hpp"
 #include "preproc/prep.hpp"
 
@@ -51,7 +51,8 @@ TEST(LabMesh, TwoDimensionalColumnKeepsItsAreaAndGroups) {
   EXPECT_EQ(msh.rfind("$MeshFormat\n4.1 0 8", 0), 0u) << "MSH 4.1 ASCII";
   EXPECT_NE(msh.find("\"water\""), std::string::npos);
   EXPECT_NE(msh.find("\"wall\""), std::string::npos);
-  EXPECT_FALSE(fs::exists(partial_path(out))) << "the temporary file is renamed";
+  EXPECT_EQ(std::distance(fs::directory_iterator(out.parent_path()), fs::directory_iterator{}), 1)
+      << "only mesh.msh: the temporary file is renamed";
 }
 
 TEST(LabMesh, ThreeDimensionalColumnKeepsItsVolume) {
@@ -100,7 +101,9 @@ TEST(Prep, LabCaseWritesMeshAndReport) {
   config.case_dir = dir;
   config.info.name = "column";
   config.geometry = slidewave::formats::GeometrySection{data_dir / "column_2d.geo", 2};
-  const PrepOutcome outcome = run_prep(config);
+  const PrepOutcome outcome = run_prep(config, slidewave::formats::Overwrite::forbid);
+  EXPECT_THROW(run_prep(config, slidewave::formats::Overwrite::forbid), InputError) << "outputs exist";
+  EXPECT_NO_THROW(run_prep(config, slidewave::formats::Overwrite::allow));
   EXPECT_EQ(outcome.mesh, dir / "build" / "mesh.msh");
   EXPECT_TRUE(fs::exists(outcome.mesh));
   const std::string report = read_file(outcome.report);

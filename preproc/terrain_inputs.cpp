@@ -292,8 +292,10 @@ TerrainInputs load_terrain_inputs(const formats::CaseConfig& config, std::vector
   const std::string crs_wkt = wkt ? wkt : "";
   CPLFree(wkt);
   in.failure = same_grid(*dem, *slide) ? read_dem_window(*slide, aoi) : warp_onto(*slide, in.dem, crs_wkt);
+  const std::size_t before_nodata = problems.size();
   check_no_nodata(in.dem, aoi, terrain.dem, "terrain.dem", problems);
   check_no_nodata(in.failure, aoi, slide_path, slide_key, problems);
+  in.rasters_ready = problems.size() == before_nodata;
   if (thickness)
     for (std::size_t i = 0; i < in.failure.values.size(); ++i) in.failure.values[i] = in.dem.values[i] - in.failure.values[i];
 

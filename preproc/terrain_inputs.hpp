@@ -36,6 +36,7 @@ struct TerrainInputs {
   ElevationGrid failure;   // sliding surface elevations on the same grid
   formats::Georef georef;  // CRS, origin, grid, AOI
   std::vector<Ring> dam;   // outer rings of the footprint polygons (empty: no dam)
+  bool rasters_ready = false;  // the rasters were read and are free of nodata in the AOI
 };
 
 // Loads and checks; appends every problem to `problems` (then the result must not be used).

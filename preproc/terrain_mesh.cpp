@@ -165,6 +165,7 @@ enum LevelSet { water_level_set = 0, slide_level_set = 1 };
 struct PlanTriangle {
   std::array<int, 3> p;
   bool dam = false, wet = false, slide = false, lake = false;
+  int body = -1;  // connected slide body (slide triangles only)
 };
 
 class Cutter {
@@ -237,10 +238,13 @@ void snap_to_contour(std::vector<PlanPoint>& points, const std::vector<PlanTrian
                      double level, double fraction) {
   auto phi = [&](int p) { return ls == water_level_set ? level - points[p].dem : points[p].dem - points[p].failure; };
   auto zero = [&](int p) {
-    if (ls == water_level_set)
+    if (ls == water_level_set) {
+      // Move the whole column (DEM and failure surface): the slide thickness stays as sampled.
+      points[p].failure += level - points[p].dem;
       points[p].dem = level;
-    else
+    } else {
       points[p].failure = points[p].dem;
+    }
   };
   for (const auto& t : triangles) {
     if (t.dam) continue;
@@ -275,7 +279,10 @@ std::vector<PlanTriangle> cut_triangles(const PlanMesh& plan, std::vector<PlanPo
   // facets nearly coplanar, which the 3D mesher takes for overlapping facets: no column there.
   for (auto& p : points) {
     const double thin = 0.02 * size.at(p.x, p.y);
-    if (has_water && level - p.dem > 0.0 && level - p.dem < thin) p.dem = level;
+    if (has_water && level - p.dem > 0.0 && level - p.dem < thin) {
+      p.failure += level - p.dem;  // the column moves, the slide thickness stays
+      p.dem = level;
+    }
     if (p.dem - p.failure > 0.0 && p.dem - p.failure < thin) p.failure = p.dem;
   }
 
@@ -383,6 +390,30 @@ void fill_lake(std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint
   }
 }
 
+// Slide bodies: slide triangles connected across shared edges. A separate body (two slides, or
+// a patch the rim cuts off) must be its own gmsh volume: gmsh recognises a region by the set
+// of surfaces around it, and a body missing one of its volume's surfaces would be left void.
+int number_slide_bodies(std::vector<PlanTriangle>& triangles, const std::map<EdgeKey, std::vector<int>>& edges) {
+  int bodies = 0;
+  for (std::size_t start = 0; start < triangles.size(); ++start) {
+    if (!triangles[start].slide || triangles[start].body >= 0) continue;
+    std::deque<int> queue{static_cast<int>(start)};
+    triangles[start].body = bodies;
+    while (!queue.empty()) {
+      const int t = queue.front();
+      queue.pop_front();
+      for (int k = 0; k < 3; ++k)
+        for (int n : edges.at(edge_key(triangles[t].p[k], triangles[t].p[(k + 1) % 3])))
+          if (triangles[n].slide && triangles[n].body < 0) {
+            triangles[n].body = bodies;
+            queue.push_back(n);
+          }
+    }
+    ++bodies;
+  }
+  return bodies;
+}
+
 // ---------------------------------------------------------------------------------------
 // 4. Closed shells in 3D. Nodes are (plan point, elevation) pairs, so surfaces that meet at a
 // point and an elevation share the node.
@@ -452,9 +483,19 @@ class ShellBuilder {
   std::vector<double> xyz_;
 };
 
+// Triangles by (role, slide body); roles that do not belong to a slide body use body 0.
+using SurfaceKey = std::pair<Surface, int>;
+
 struct Shells {
   std::vector<double> xyz;
-  std::array<std::vector<Tri>, surface_count> surfaces;
+  std::map<SurfaceKey, std::vector<Tri>> surfaces;
+  int slide_bodies = 0;
+
+  bool has(Surface role) const {
+    for (const auto& [key, tris] : surfaces)
+      if (key.first == role && !tris.empty()) return true;
+    return false;
+  }
 };
 
 Shells build_shells(const std::vector<PlanTriangle>& triangles, const std::vector<PlanPoint>& pts,
@@ -469,12 +510,17 @@ Shells build_shells(const std::vector<PlanTriangle>& triangles, const std::vecto
     auto tri = [&](auto elevation) { return Tri{b.node(p0, elevation(p0)), b.node(p1, elevation(p1)), b.node(p2, elevation(p2))}; };
     auto dem = [&](int p) { return pts[p].dem; };
     if (t.dam) {
-      s.surfaces[dam_dry].push_back(tri(dam_top));
+      s.surfaces[{dam_dry, 0}].push_back(tri(dam_top));
       continue;
     }
-    s.surfaces[t.slide ? basal_surface : t.lake ? lake_bed : dry_terrain].push_back(tri(post));
-    if (t.slide) s.surfaces[t.lake ? slide_lake_contact : slide_top].push_back(tri(dem));
-    if (t.lake) s.surfaces[lake_top].push_back(tri([&](int) { return level; }));
+    const int body = std::max(t.body, 0);
+    if (t.slide) {
+      s.surfaces[{basal_surface, body}].push_back(tri(post));
+      s.surfaces[{t.lake ? slide_lake_contact : slide_top, body}].push_back(tri(dem));
+    } else {
+      s.surfaces[{t.lake ? lake_bed : dry_terrain, 0}].push_back(tri(post));
+    }
+    if (t.lake) s.surfaces[{lake_top, 0}].push_back(tri([&](int) { return level; }));
   }
   // Walls along the plan edges where a part ends without its column closing (AOI, dam).
   for (const auto& [key, owners] : edges) {
@@ -490,21 +536,23 @@ Shells build_shells(const std::vector<PlanTriangle>& triangles, const std::vecto
       // slide's faces against the dam are exactly the dam's triangles there.
       const double wa = other->lake ? std::max(pts[a].dem, level) : pts[a].dem;
       const double wc = other->lake ? std::max(pts[c].dem, level) : pts[c].dem;
-      b.wall(a, post(a), pts[a].dem, c, post(c), pts[c].dem, s.surfaces[other->slide ? dam_slide : dam_dry]);
-      b.wall(a, pts[a].dem, wa, c, pts[c].dem, wc, s.surfaces[other->lake ? dam_wet : dam_dry]);
-      b.wall(a, wa, dam_top(a), c, wc, dam_top(c), s.surfaces[dam_dry]);
+      b.wall(a, post(a), pts[a].dem, c, post(c), pts[c].dem,
+             s.surfaces[other->slide ? SurfaceKey{dam_slide, other->body} : SurfaceKey{dam_dry, 0}]);
+      b.wall(a, pts[a].dem, wa, c, pts[c].dem, wc, s.surfaces[{other->lake ? dam_wet : dam_dry, 0}]);
+      b.wall(a, wa, dam_top(a), c, wc, dam_top(c), s.surfaces[{dam_dry, 0}]);
       continue;
     }
     for (const PlanTriangle* t : {first, second}) {
       if (!t) continue;
       const PlanTriangle* across = t == first ? second : first;
       if (t->lake && !(across && across->lake) && (level > pts[a].dem || level > pts[c].dem))
-        b.wall(a, pts[a].dem, level, c, pts[c].dem, level, s.surfaces[lake_wall]);
+        b.wall(a, pts[a].dem, level, c, pts[c].dem, level, s.surfaces[{lake_wall, 0}]);
       if (t->slide && !(across && across->slide) && (pts[a].failure < pts[a].dem || pts[c].failure < pts[c].dem))
-        b.wall(a, pts[a].failure, pts[a].dem, c, pts[c].failure, pts[c].dem, s.surfaces[slide_wall]);
+        b.wall(a, pts[a].failure, pts[a].dem, c, pts[c].failure, pts[c].dem, s.surfaces[{slide_wall, t->body}]);
     }
   }
   s.xyz = b.xyz();
+  for (const auto& t : triangles) s.slide_bodies = std::max(s.slide_bodies, t.body + 1);
   return s;
 }
 
@@ -512,46 +560,51 @@ Shells build_shells(const std::vector<PlanTriangle>& triangles, const std::vecto
 // 5. gmsh: discrete surfaces, volumes bounded by them, tetrahedra, physical groups.
 void mesh_volumes(const Shells& shells, const PartSizes& sizes, std::shared_ptr<const SizeField> size_field) {
   gmsh::model::add("terrain");
+  // One discrete surface per (role, body), tags in the map's (deterministic) order.
+  std::map<SurfaceKey, int> tag_of;
+  for (const auto& [key, tris] : shells.surfaces)
+    if (!tris.empty()) tag_of.emplace(key, static_cast<int>(tag_of.size()) + 1);
   const std::size_t node_count = shells.xyz.size() / 3;
-  std::vector<int> owner(node_count, -1);
-  for (int s = 0; s < surface_count; ++s)
-    for (const auto& t : shells.surfaces[s])
+  std::vector<int> owner(node_count, 0);
+  for (const auto& [key, tag] : tag_of)
+    for (const auto& t : shells.surfaces.at(key))
       for (int n : t)
-        if (owner[n] < 0) owner[n] = s;
-  std::size_t element_tag = 1;
-  for (int s = 0; s < surface_count; ++s) {
-    if (shells.surfaces[s].empty()) continue;
-    gmsh::model::addDiscreteEntity(2, s + 1);
-    std::vector<std::size_t> node_tags;
-    std::vector<double> coords;
-    for (std::size_t n = 0; n < node_count; ++n)
-      if (owner[n] == s) {
-        node_tags.push_back(n + 1);
-        coords.insert(coords.end(), {shells.xyz[3 * n], shells.xyz[3 * n + 1], shells.xyz[3 * n + 2]});
-      }
-    gmsh::model::mesh::addNodes(2, s + 1, node_tags, coords);
+        if (owner[n] == 0) owner[n] = tag;
+  std::vector<std::vector<std::size_t>> node_tags(tag_of.size() + 1);
+  std::vector<std::vector<double>> coords(tag_of.size() + 1);
+  for (std::size_t n = 0; n < node_count; ++n) {
+    node_tags[owner[n]].push_back(n + 1);
+    coords[owner[n]].insert(coords[owner[n]].end(), {shells.xyz[3 * n], shells.xyz[3 * n + 1], shells.xyz[3 * n + 2]});
   }
-  for (int s = 0; s < surface_count; ++s) {
-    if (shells.surfaces[s].empty()) continue;
+  std::size_t element_tag = 1;
+  for (const auto& [key, tag] : tag_of) {
+    gmsh::model::addDiscreteEntity(2, tag);
+    gmsh::model::mesh::addNodes(2, tag, node_tags[tag], coords[tag]);
+  }
+  for (const auto& [key, tag] : tag_of) {
     std::vector<std::size_t> tags, nodes;
-    for (const auto& t : shells.surfaces[s]) {
+    for (const auto& t : shells.surfaces.at(key)) {
       tags.push_back(element_tag++);
       for (int n : t) nodes.push_back(static_cast<std::size_t>(n) + 1);
     }
-    gmsh::model::mesh::addElementsByType(s + 1, 2, tags, nodes);
+    gmsh::model::mesh::addElementsByType(tag, 2, tags, nodes);
   }
-  auto present = [&](std::initializer_list<Surface> list) {
+  auto tags_of = [&](std::initializer_list<Surface> roles, int body) {
     std::vector<int> tags;
-    for (Surface s : list)
-      if (!shells.surfaces[s].empty()) tags.push_back(s + 1);
+    for (const auto& [key, tag] : tag_of)
+      if (std::find(roles.begin(), roles.end(), key.first) != roles.end() && (body < 0 || key.second == body))
+        tags.push_back(tag);
     return tags;
   };
   namespace geo = gmsh::model::geo;
-  const auto slide_shell = present({basal_surface, slide_lake_contact, slide_top, slide_wall, dam_slide});
-  const auto lake_shell = present({lake_bed, slide_lake_contact, lake_top, dam_wet, lake_wall});
-  int slide_volume = -1, lake_volume = -1;
-  if (!shells.surfaces[basal_surface].empty()) slide_volume = geo::addVolume({geo::addSurfaceLoop(slide_shell)});
-  if (!shells.surfaces[lake_top].empty()) lake_volume = geo::addVolume({geo::addSurfaceLoop(lake_shell)});
+  std::vector<int> slide_volumes;
+  for (int body = 0; body < shells.slide_bodies; ++body) {
+    const auto shell = tags_of({basal_surface, slide_lake_contact, slide_top, slide_wall, dam_slide}, body);
+    if (!shell.empty()) slide_volumes.push_back(geo::addVolume({geo::addSurfaceLoop(shell)}));
+  }
+  int lake_volume = -1;
+  if (shells.has(lake_top))
+    lake_volume = geo::addVolume({geo::addSurfaceLoop(tags_of({lake_bed, slide_lake_contact, lake_top, dam_wet, lake_wall}, -1))});
   geo::synchronize();
 
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
@@ -560,7 +613,7 @@ void mesh_volumes(const Shells& shells, const PartSizes& sizes, std::shared_ptr<
   gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay: serial and deterministic
   gmsh::model::mesh::setSizeCallback([=](int dim, int tag, double x, double y, double) {
     const double plan = size_field->at(x, y);
-    if (dim == 3) return std::min(plan, tag == slide_volume ? sizes.landslide : sizes.water);
+    if (dim == 3) return std::min(plan, tag == lake_volume ? sizes.water : sizes.landslide);
     return plan;
   });
   gmsh::model::mesh::generate(3);
@@ -571,12 +624,12 @@ void mesh_volumes(const Shells& shells, const PartSizes& sizes, std::shared_ptr<
     const int g = gmsh::model::addPhysicalGroup(dim, tags);
     gmsh::model::setPhysicalName(dim, g, name);
   };
-  if (slide_volume > 0) group(3, {slide_volume}, "landslide");
+  group(3, slide_volumes, "landslide");
   if (lake_volume > 0) group(3, {lake_volume}, "water");
-  group(2, present({lake_bed, dry_terrain}), "terrain");
-  group(2, present({basal_surface}), "basal");
-  group(2, present({dam_wet, dam_dry, dam_slide}), "dam");
-  group(2, present({lake_wall, slide_wall}), "wall");
+  group(2, tags_of({lake_bed, dry_terrain}, -1), "terrain");
+  group(2, tags_of({basal_surface}, -1), "basal");
+  group(2, tags_of({dam_wet, dam_dry, dam_slide}, -1), "dam");
+  group(2, tags_of({lake_wall, slide_wall}, -1), "wall");
 }
 
 // Mesh-versus-DEM elevation error at the DEM cell centres: the mesh's pre-failure surface
@@ -651,6 +704,7 @@ nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, con
     const auto seed = in.georef.to_local(config.reservoir->seed[0], config.reservoir->seed[1]);
     fill_lake(triangles, points, edges, seed[0], seed[1], 4.0 * sizes.water);
   }
+  const int slide_bodies = number_slide_bodies(triangles, edges);
   const double crest = config.dam ? config.dam->crest : 0.0;
   const Shells shells = build_shells(triangles, points, edges, level, crest, *size_field);
   mesh_volumes(shells, sizes, size_field);
@@ -660,6 +714,7 @@ nlohmann::ordered_json build_terrain_mesh(const formats::CaseConfig& config, con
   const ElevationError error = elevation_error(triangles, points, in, rasters);
   nlohmann::ordered_json report;
   report["plan_triangles"] = triangles.size();
+  report["slide_bodies"] = slide_bodies;
   report["elevation_error"] = {{"rms", std::round(error.rms * 1000.0) / 1000.0},
                                {"max", std::round(error.max * 1000.0) / 1000.0},
                                {"max_at", {std::round(error.max_at[0] * 10.0) / 10.0, std::round(error.max_at[1] * 10.0) / 10.0}},

@@ -18,11 +18,12 @@ struct CheckedInputs {
 
 CheckedInputs load_and_check(const formats::CaseConfig& config, std::vector<formats::Diagnostic>& problems) {
   CheckedInputs c;
-  const std::size_t before = problems.size();
   if (config.mesh.size <= 0.0)
     problems.push_back({config.case_file, 0, "mesh.size", "must be > 0 (the element size in m)"});
   c.inputs = load_terrain_inputs(config, problems);
-  if (problems.size() == before) c.rasters = analyse_rasters(config, c.inputs, problems);
+  // The raster checks run whenever the rasters could be read, so that a bad dam and a bad
+  // level are reported together.
+  if (c.inputs.rasters_ready) c.rasters = analyse_rasters(config, c.inputs, problems);
   return c;
 }
 

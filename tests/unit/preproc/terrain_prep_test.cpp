@@ -1,0 +1,212 @@
+// prep on real terrain, on a small synthetic valley: the mesh keeps the rasters' volumes,
+// names its groups as DESIGN.md, is reproducible byte for byte, and every bad input of
+// DESIGN.md is refused with a message naming the file or key (exit code 3).
+#include <gmsh.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "formats/errors.hpp"
+#include "formats/georef.hpp"
+#include "preproc/prep.hpp"
+#include "synthetic_terrain.hpp"
+
+namespace fs = std::filesystem;
+using slidewave::formats::Diagnostic;
+using slidewave::formats::InputError;
+using slidewave::formats::Overwrite;
+using namespace slidewave::preproc;
+using slidewave::preproc::testing::SyntheticTerrain;
+
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+// The diagnostics of a spoilt case: at least one, and one of them names `what` and `where`.
+void expect_problem(const SyntheticTerrain& t, const std::string& where, const std::string& what) {
+  const auto problems = check_prep_inputs(t.config);
+  ASSERT_FALSE(problems.empty()) << "expected a problem about " << what;
+  std::string all;
+  bool found = false;
+  for (const auto& p : problems) {
+    const std::string text = p.to_string();
+    all += text + "\n";
+    found |= text.find(where) != std::string::npos && text.find(what) != std::string::npos;
+  }
+  EXPECT_TRUE(found) << "no diagnostic names \"" << where << "\" and \"" << what << "\":\n" << all;
+  // prep refuses before writing anything.
+  EXPECT_THROW(run_prep(t.config, Overwrite::allow), InputError);
+  EXPECT_FALSE(fs::exists(t.dir / "build" / "mesh.msh"));
+}
+
+}  // namespace
+
+TEST(TerrainPrep, MeshVolumesMatchTheRastersAndGroupsAreNamed) {
+  SyntheticTerrain t("volumes");
+  t.write();
+  const PrepOutcome outcome = run_prep(t.config, Overwrite::forbid);
+  const auto report = read_json(outcome.report);
+  for (const char* part : {"landslide", "water"}) {
+    const auto& v = report["volumes"][part];
+    EXPECT_GT(v["raster"].get<double>(), 0.0) << part;
+    EXPECT_LT(std::abs(v["relative_difference_percent"].get<double>()), 1.0) << part << ": " << v.dump();
+  }
+  // The slide is an elliptic paraboloid: pi a b h / 2 (rasters at 10 m resolve it to 0.5 %).
+  const double paraboloid = M_PI * t.slide_a * t.slide_b * t.slide_depth / 2.0;
+  EXPECT_NEAR(report["volumes"]["landslide"]["raster"].get<double>(), paraboloid, 0.005 * paraboloid);
+  EXPECT_TRUE(report["rasters"]["lake_reaches_aoi_edge"].get<bool>()) << "the valley leaves the AOI upstream";
+
+  // The file opens in gmsh with the groups of DESIGN.md.
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::open(outcome.mesh.string());
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups);
+  std::set<std::pair<int, std::string>> names;
+  for (const auto& [dim, tag] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(dim, tag, name);
+    names.emplace(dim, name);
+  }
+  double xmin, ymin, zmin, xmax, ymax, zmax;
+  gmsh::model::getBoundingBox(-1, -1, xmin, ymin, zmin, xmax, ymax, zmax);
+  gmsh::finalize();
+  for (const auto& expected : std::set<std::pair<int, std::string>>{
+           {3, "water"}, {3, "landslide"}, {2, "terrain"}, {2, "basal"}, {2, "dam"}, {2, "wall"}})
+    EXPECT_TRUE(names.count(expected)) << expected.second;
+
+  // Local coordinates: origin a round point near the AOI centre, georef.json says which.
+  const auto georef = slidewave::formats::read_georef(t.dir / "build" / "georef.json");
+  EXPECT_EQ(georef.epsg, 32633);
+  EXPECT_DOUBLE_EQ(georef.origin[0], t.x0 + 600.0);
+  EXPECT_DOUBLE_EQ(georef.origin[1], t.y0 + 500.0);
+  EXPECT_NEAR(xmin, -550.0, 1e-6);
+  EXPECT_NEAR(xmax, 550.0, 1e-6);
+  EXPECT_NEAR(ymin, -450.0, 1e-6);
+  EXPECT_NEAR(ymax, 450.0, 1e-6);
+  EXPECT_NEAR(zmax, t.dem(t.x0 + 1150.0, t.y0 + 50.0), 2.0) << "highest point: an upstream corner";
+}
+
+TEST(TerrainPrep, SameInputsGiveByteIdenticalMesh) {
+  SyntheticTerrain t("repeat");
+  t.write();
+  run_prep(t.config, Overwrite::forbid);
+  const std::string first = read_file(t.dir / "build" / "mesh.msh");
+  run_prep(t.config, Overwrite::allow);
+  EXPECT_EQ(first, read_file(t.dir / "build" / "mesh.msh"));
+  EXPECT_GT(first.size(), 10000u);
+}
+
+TEST(TerrainPrep, FailureSurfaceOnAnotherGridIsResampled) {
+  SyntheticTerrain t("warp");
+  t.failure_origin = {t.x0 - 5.0, t.y0 + 5.0};  // half a cell off the DEM's grid
+  t.write();
+  const PrepOutcome outcome = run_prep(t.config, Overwrite::forbid);
+  const auto report = read_json(outcome.report);
+  EXPECT_LT(std::abs(report["volumes"]["landslide"]["relative_difference_percent"].get<double>()), 1.0);
+}
+
+TEST(TerrainChecks, GeographicCrsIsRefused) {
+  SyntheticTerrain t("geographic");
+  t.dem_epsg = 4326;
+  t.failure_epsg = 4326;
+  t.write();
+  expect_problem(t, "dem.tif", "geographic");
+}
+
+TEST(TerrainChecks, CrsMismatchIsRefused) {
+  SyntheticTerrain t("mismatch");
+  t.failure_epsg = 32632;
+  t.write();
+  expect_problem(t, "failure_surface.tif", "differs from the DEM");
+}
+
+TEST(TerrainChecks, RasterNotCoveringTheAoiIsRefused) {
+  SyntheticTerrain t("coverage");
+  t.write();
+  t.config.terrain->aoi[2] = t.x0 + 1500.0;
+  expect_problem(t, "dem.tif", "does not cover the AOI");
+}
+
+TEST(TerrainChecks, EmptyIntersectionIsRefused) {
+  SyntheticTerrain t("intersection");
+  t.write();
+  t.config.terrain->aoi = {t.x0 + 5000.0, t.y0, t.x0 + 6000.0, t.y0 + 1000.0};
+  expect_problem(t, "terrain.aoi", "empty intersection");
+}
+
+TEST(TerrainChecks, NodataInsideTheAoiIsRefused) {
+  SyntheticTerrain t("nodata");
+  t.dem_values = [](double x, double y) {
+    return std::hypot(x - (SyntheticTerrain::x0 + 400), y - (SyntheticTerrain::y0 + 300)) < 30 ? -9999.0 : SyntheticTerrain::dem(x, y);
+  };
+  t.write();
+  expect_problem(t, "dem.tif", "nodata cells inside the AOI");
+}
+
+TEST(TerrainChecks, FailureSurfaceAboveTheDemIsAnEmptySlide) {
+  SyntheticTerrain t("emptyslide");
+  t.failure = [](double x, double y) { return SyntheticTerrain::dem(x, y) + 5.0; };
+  t.write();
+  expect_problem(t, "failure_surface.tif", "landslide is empty");
+}
+
+TEST(TerrainChecks, SeedAboveTheLevelIsRefused) {
+  SyntheticTerrain t("seedhigh");
+  t.write();
+  t.config.reservoir->seed = {t.x0 + 800.0, t.valley_y + 300.0};  // on the flank, 150 m above the bed
+  expect_problem(t, "reservoir.seed", "above the level");
+}
+
+TEST(TerrainChecks, SeedOutsideTheDemIsRefused) {
+  SyntheticTerrain t("seedout");
+  t.write();
+  t.config.reservoir->seed = {t.x0 - 500.0, t.valley_y};
+  expect_problem(t, "reservoir.seed", "outside the AOI/DEM");
+}
+
+TEST(TerrainChecks, LevelOutsideTheDemRangeIsRefused) {
+  SyntheticTerrain t("level");
+  t.write();
+  t.config.reservoir->level = 2000.0;
+  expect_problem(t, "reservoir.level", "outside the DEM's elevation range");
+}
+
+TEST(TerrainChecks, DamOutsideTheAoiIsRefused) {
+  SyntheticTerrain t("damout");
+  t.dam_box = {t.x0 + 20.0, t.valley_y - 200.0, t.x0 + 60.0, t.valley_y + 200.0};  // crosses the AOI's west edge
+  t.write();
+  expect_problem(t, "dam.geojson", "outside the AOI");
+}
+
+TEST(TerrainChecks, EveryProblemIsReportedAtOnce) {
+  SyntheticTerrain t("several");
+  t.write();
+  t.config.reservoir->level = 2000.0;
+  t.config.dam->footprint = t.dir / "missing.geojson";
+  EXPECT_GE(check_prep_inputs(t.config).size(), 2u);
+}
+
+TEST(TerrainChecks, CommandLineExitsWithThree) {
+  SyntheticTerrain t("cli");
+  t.failure_epsg = 32632;
+  t.write();
+  std::ofstream(t.dir / "case.toml") << "[case]\nname = \"cli\"\n\n[terrain]\ndem = \"dem.tif\"\n"
+                                        "failure_surface = \"failure_surface.tif\"\naoi = [500050, 5000050, 501150, 5000950]\n\n"
+                                        "[mesh]\nsize = 40\n\n[materials.rock]\nmodel = \"newtonian\"\ndensity = 2400\nviscosity = 1\n\n"
+                                        "[parts.landslide]\nmaterial = \"rock\"\n\n[solver]\nend_time = 1\n";
+  const std::string command = std::string("\"") + SLIDEWAVE_EXECUTABLE + "\" prep \"" + (t.dir / "case.toml").string() +
+                              "\" > \"" + (t.dir / "out.txt").string() + "\" 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << read_file(t.dir / "out.txt");
+  EXPECT_NE(read_file(t.dir / "out.txt").find("failure_surface.tif"), std::string::npos) << read_file(t.dir / "out.txt");
+}

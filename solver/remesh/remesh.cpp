@@ -41,6 +41,7 @@ struct Cgal<2> {
   static Point point(const Vec<2>& x) { return {x[0], x[1]}; }
   static auto cells(const Triangulation& t) { return t.finite_face_handles(); }
   static std::size_t cell_count(const Triangulation& t) { return t.number_of_faces(); }
+  static Cell incident_cell(const Vertex& v) { return v->face(); }
   template <typename F>
   static void for_each_edge(const Triangulation& t, F&& f) {
     for (const auto& e : t.finite_edges())
@@ -60,6 +61,7 @@ struct Cgal<3> {
   static Point point(const Vec<3>& x) { return {x[0], x[1], x[2]}; }
   static auto cells(const Triangulation& t) { return t.finite_cell_handles(); }
   static std::size_t cell_count(const Triangulation& t) { return t.number_of_finite_cells(); }
+  static Cell incident_cell(const Vertex& v) { return v->cell(); }
   template <typename F>
   static void for_each_edge(const Triangulation& t, F&& f) {
     for (const auto& e : t.finite_edges()) f(e.first->vertex(e.second)->info(), e.first->vertex(e.third)->info());
@@ -358,84 +360,92 @@ void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::ar
   }
 }
 
-// Node removal and insertion on the filtered triangulation (see remesh.hpp). Updates the
-// triangulation in place (vertex removal and insertion are local operations, far cheaper
-// than a new triangulation) and renumbers the nodes. Returns whether anything changed.
+// Node removal and insertion (see remesh.hpp), decided on the mesh of the previous step
+// with the nodes where the step moved them, before the new triangulation is built: nodes
+// that came close were neighbours in that mesh, and elements that grew are its elements.
+// Deciding there, rather than on the new triangulation, means one Delaunay build with the
+// final nodes instead of a build followed by CGAL vertex removals and insertions, which
+// cost about 0.3 ms each in 3D (measured: remesh 2.1x the bare Delaunay with 1% of the
+// nodes removed, against 1.3x this way; bench/remesh). Returns whether anything changed.
 template <int Dim>
-bool manage_nodes(Triangulation<Dim>& t, Nodes<Dim>& nodes, const RemeshSettings& settings, RemeshStats& stats) {
+bool manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>& nodes, const RemeshSettings& settings, RemeshStats& stats) {
   const std::size_t n = nodes.size();
-  std::vector<typename Cgal<Dim>::Vertex> vertex(n);
-  for (auto v : t.finite_vertex_handles()) vertex[static_cast<std::size_t>(v->info())] = v;
+  const auto& elements = mesh.elements.nodes;
+  for (const auto& element : elements)
+    for (const auto i : element)
+      if (i < 0 || static_cast<std::size_t>(i) >= n) return false;  // not this cloud's mesh: nothing to decide on
 
-  // Boundary of the current filtered mesh: nodes of dropped or hull cells next to kept ones.
-  std::vector<char> interior(n, 0), on_boundary(n, 0);
-  for (auto c : Cgal<Dim>::cells(t)) {
-    if (c->info() == no_index) continue;
-    const auto ids = cell_nodes<Dim>(c);
-    for (const auto i : ids) interior[static_cast<std::size_t>(i)] = 1;
-    for (int k = 0; k <= Dim; ++k) {
-      const auto nb = c->neighbor(k);
-      if (!t.is_infinite(nb) && nb->info() != no_index) continue;
-      for (int j = 0; j <= Dim; ++j)
-        if (j != k) on_boundary[static_cast<std::size_t>(ids[static_cast<std::size_t>(j)])] = 1;
-    }
-  }
+  // Interior nodes of the previous mesh: in an element, not on its free surface or walls.
+  std::vector<char> in_element(n, 0), on_boundary(n, 0);
+  for (const auto& element : elements)
+    for (const auto i : element) in_element[static_cast<std::size_t>(i)] = 1;
+  for (const auto& face : mesh.boundary.nodes)
+    for (const auto i : face)
+      if (i >= 0 && static_cast<std::size_t>(i) < n) on_boundary[static_cast<std::size_t>(i)] = 1;
   std::vector<char> keep(n, 1), protect(n, 0);
-  std::size_t removed = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (vertex[i] == typename Cgal<Dim>::Vertex() && !is_rigid(nodes.kind[i])) {
-      keep[i] = 0;  // coincides with another node: Delaunay kept only one of them
-      ++removed;
-    }
-  const auto removable = [&](std::int32_t i) {
-    const auto k = static_cast<std::size_t>(i);
-    return keep[k] && !protect[k] && !is_rigid(nodes.kind[k]) && interior[k] && !on_boundary[k];
+  const auto removable = [&](std::size_t k) {
+    return keep[k] && !protect[k] && !is_rigid(nodes.kind[k]) && in_element[k] && !on_boundary[k] && !nodes.free_surface[k];
   };
-  Cgal<Dim>::for_each_edge(t, [&](std::int32_t a, std::int32_t b) {
-    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
-    if (!keep[ia] || !keep[ib]) return;
-    const double limit = settings.removal_distance * 0.5 * (nodes.h[ia] + nodes.h[ib]);
-    if (distance(nodes.x[ia], nodes.x[ib]) >= limit) return;
-    const std::int32_t first = std::max(a, b), second = std::min(a, b);  // higher index goes
-    const std::int32_t victim = removable(first) ? first : removable(second) ? second : no_index;
-    if (victim == no_index) return;
-    keep[static_cast<std::size_t>(victim)] = 0;
-    protect[static_cast<std::size_t>(victim == a ? b : a)] = 1;  // its partner stays
-    ++removed;
-  });
+  std::size_t removed = 0;
+  for (const auto& element : elements)
+    for (int a = 0; a <= Dim; ++a)
+      for (int b = a + 1; b <= Dim; ++b) {
+        const auto ia = static_cast<std::size_t>(element[static_cast<std::size_t>(a)]);
+        const auto ib = static_cast<std::size_t>(element[static_cast<std::size_t>(b)]);
+        if (!keep[ia] || !keep[ib]) continue;
+        const double limit = settings.removal_distance * 0.5 * (nodes.h[ia] + nodes.h[ib]);
+        const auto d = sub(nodes.x[ia], nodes.x[ib]);
+        if (dot(d, d) >= limit * limit) continue;
+        const std::size_t first = std::max(ia, ib), second = std::min(ia, ib);  // higher index goes
+        const std::size_t victim = removable(first) ? first : removable(second) ? second : n;
+        if (victim == n) continue;
+        keep[victim] = 0;
+        protect[victim == ia ? ib : ia] = 1;  // its partner stays
+        ++removed;
+      }
 
   Nodes<Dim> added;
-  std::vector<typename Cgal<Dim>::Cell> hints;
   const double ratio = std::pow(settings.insertion_size_ratio, Dim);
-  for (auto c : Cgal<Dim>::cells(t)) {
-    if (c->info() == no_index) continue;
-    const auto ids = cell_nodes<Dim>(c);
-    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return !keep[static_cast<std::size_t>(i)]; })) continue;
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const auto& ids = elements[e];
+    // Not next to the boundary: a node inserted near a boundary face makes, with that face,
+    // a flat simplex that the alpha test then drops, and the volume with it (measured: 12%
+    // of a 4-element cube lost when boundary elements were refined).
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) {
+          const auto k = static_cast<std::size_t>(i);
+          return !keep[k] || on_boundary[k] || nodes.free_surface[k];
+        }))
+      continue;
     const double measure = std::abs(simplex_measure<Dim>(positions(nodes, ids)));
     if (measure <= ratio * regular_simplex_measure<Dim>(mean_h(nodes, ids))) continue;
-    push_interpolated(added, nodes, ids, element_material(nodes, ids));
-    hints.push_back(c);
+    const std::int32_t material = e < mesh.elements.material.size() ? mesh.elements.material[e] : element_material(nodes, ids);
+    push_interpolated(added, nodes, ids, material >= 0 ? material : element_material(nodes, ids));
   }
   stats.nodes_removed = removed;
   stats.nodes_inserted = added.size();
   if (removed == 0 && added.size() == 0) return false;
-
-  // Insert first (the hints are cells of the current triangulation), then remove.
-  std::vector<typename Cgal<Dim>::Vertex> new_vertices;
-  new_vertices.reserve(added.size());
-  for (std::size_t k = 0; k < added.size(); ++k) {
-    auto v = t.insert(Cgal<Dim>::point(added.x[k]), hints[k]);
-    new_vertices.push_back(v);
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    if (!keep[i] && vertex[i] != typename Cgal<Dim>::Vertex()) t.remove(vertex[i]);
-
-  const auto new_index = compact_nodes(nodes, keep, added);
-  for (std::size_t i = 0; i < n; ++i)
-    if (keep[i] && vertex[i] != typename Cgal<Dim>::Vertex()) vertex[i]->info() = new_index[i];
-  const std::size_t first_added = nodes.size() - added.size();
-  for (std::size_t k = 0; k < new_vertices.size(); ++k) new_vertices[k]->info() = static_cast<std::int32_t>(first_added + k);
+  compact_nodes(nodes, keep, added);
   return true;
+}
+
+// Fluid nodes that Delaunay did not take (they coincide with another node) are removed, and
+// the vertex infos renumbered. Rigid duplicates stay (in no element, they do not fly).
+template <int Dim>
+std::size_t drop_duplicates(Triangulation<Dim>& t, Nodes<Dim>& nodes) {
+  const std::size_t n = nodes.size();
+  std::vector<char> in_triangulation(n, 0);
+  for (auto v : t.finite_vertex_handles()) in_triangulation[static_cast<std::size_t>(v->info())] = 1;
+  std::vector<char> keep(n, 1);
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!in_triangulation[i] && !is_rigid(nodes.kind[i])) {
+      keep[i] = 0;
+      ++dropped;
+    }
+  if (dropped == 0) return 0;
+  const auto new_index = compact_nodes(nodes, keep, Nodes<Dim>{});
+  for (auto v : t.finite_vertex_handles()) v->info() = new_index[static_cast<std::size_t>(v->info())];
+  return dropped;
 }
 
 }  // namespace
@@ -444,12 +454,12 @@ template <int Dim>
 RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   RemeshStats stats;
+  if (settings.manage_nodes) manage_nodes<Dim>(mesh, mesh.nodes, settings, stats);
   Triangulation<Dim> t;
   build<Dim>(t, mesh.nodes);
   stats.seconds_delaunay = seconds_since(start);
+  stats.nodes_removed += drop_duplicates<Dim>(t, mesh.nodes);
   filter_cells<Dim>(t, mesh.nodes, settings.alpha, stats);
-  if (settings.manage_nodes && manage_nodes<Dim>(t, mesh.nodes, settings, stats))
-    filter_cells<Dim>(t, mesh.nodes, settings.alpha, stats);
   extract<Dim>(t, mesh, stats);
   stats.seconds_total = seconds_since(start);
   return stats;

@@ -12,17 +12,22 @@
 // Fluid nodes left in no simplex are isolated: the scheme moves them ballistically.
 //
 // Mesh quality (RemeshSettings::manage_nodes): nodes move with the flow, so they bunch up
-// where the flow converges and spread where it stretches.
-//   - a fluid node that comes closer than removal_distance * h to another node is removed,
-//     but only if it is an interior node (not free surface, not isolated): removing an
-//     interior node does not move the boundary of the domain, so the volume is kept;
-//     the node with the higher index of a close pair goes (deterministic), rigid nodes never;
-//     exact duplicates (Delaunay keeps only one of coincident points) are always removed;
-//   - a node is inserted at the centroid of a kept simplex whose measure (area, volume)
+// where the flow converges and spread where it stretches. Decided on the mesh of the
+// previous step (mesh.elements and the flags of the last remesh, with the nodes where the
+// step moved them), before the new Delaunay build, so that the build sees the final nodes:
+//   - a fluid node that comes closer than removal_distance * h to a neighbour is removed,
+//     but only if it is an interior node (not free surface, not on a wall, not isolated):
+//     removing an interior node does not move the boundary of the domain, so the volume is
+//     kept; the node with the higher index of a close pair goes (deterministic), rigid
+//     nodes never; exact duplicates (Delaunay keeps only one of coincident points) are
+//     always removed;
+//   - a node is inserted at the centroid of an interior element (no node on the boundary)
+//     whose measure (area, volume)
 //     exceeds insertion_size_ratio^Dim times that of a regular simplex of edge h. The
-//     centroid lies inside the simplex, so the domain does not change, and the P1
-//     interpolation there is the mean of the vertex values (velocity, pressure, h); the new
-//     node takes the simplex's material.
+//     centroid lies inside the element, so the domain does not change, and the P1
+//     interpolation there is the mean of the vertex values (velocity, pressure, h, the
+//     scheme's history); the new node takes the element's material.
+// The first remesh of a run (no elements yet) only builds the mesh.
 // Node removal and insertion renumber the nodes: every Nodes array is compacted (survivors in
 // their previous order, then the inserted nodes), so callers index only by the new numbers.
 //

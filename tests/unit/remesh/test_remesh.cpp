@@ -230,6 +230,8 @@ TEST(Remesh, InteriorNodesTooCloseAreRemovedWithoutChangingTheVolume) {
   const std::size_t lattice = mesh.nodes.size();
   add_node<2>(mesh, {0.5 + 0.02, 0.5 + 0.01}, NodeKind::fluid, h);  // interior, 0.22 h from a node
   add_node<2>(mesh, {0.5 + 0.02, 1.0}, NodeKind::fluid, h);         // on the surface, 0.2 h from (0.5, 1)
+  // Node management works on the mesh of the previous step: the first remesh builds it.
+  EXPECT_EQ(solver::remesh(mesh, solver::RemeshSettings{}).nodes_removed, 0u);
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
   // The interior pair loses its higher index (the added node); the pair on the surface keeps
   // both, since removing either would move the boundary.
@@ -257,8 +259,10 @@ TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
     mesh.nodes.p_rate[i] = x[0] * 7;
   }
   const std::size_t before = mesh.nodes.size();
+  EXPECT_EQ(solver::remesh(mesh, solver::RemeshSettings{}).nodes_inserted, 0u) << "the first remesh builds the mesh";
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
-  EXPECT_EQ(stats.nodes_inserted, 2u * 5u * 5u) << "one node in each of the 50 triangles";
+  // One node in each triangle not touching the boundary: the inner 3 x 3 squares.
+  EXPECT_EQ(stats.nodes_inserted, 2u * 3u * 3u);
   ASSERT_EQ(mesh.nodes.size(), before + stats.nodes_inserted);
   for (std::size_t i = before; i < mesh.nodes.size(); ++i) {
     const auto& x = mesh.nodes.x[i];
@@ -273,6 +277,32 @@ TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
   }
   EXPECT_NEAR(solver::total_measure(mesh), std::pow(5 * spacing, 2), 1e-12) << "insertion keeps the domain";
   EXPECT_EQ(stats.isolated_nodes, 0u);
+}
+
+TEST(Remesh, InsertionIn3DKeepsTheVolumeAndGivesAValidMesh) {
+  auto mesh = empty_mesh<3>();
+  const double h = 0.1, spacing = 1.45 * h;  // elements too large, circumradius still < alpha h
+  add_lattice<3>(mesh, {0, 0, 0}, {4, 4, 4}, spacing, h);
+  solver::remesh(mesh, solver::RemeshSettings{});
+  const double volume = std::pow(4 * spacing, 3);
+  EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12);
+  const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
+  EXPECT_GE(stats.nodes_inserted, 5u * 2u * 2u * 2u) << "at least 5 tetrahedra in each of the 8 inner cubes";
+  EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12) << "centroid insertion keeps the domain";
+  for (const auto& element : mesh.elements.nodes)
+    for (const auto i : element) ASSERT_LT(static_cast<std::size_t>(i), mesh.nodes.size());
+}
+
+TEST(Remesh, CoincidentFluidNodesAreMerged) {
+  auto mesh = empty_mesh<2>();
+  add_lattice<2>(mesh, {0, 0}, {4, 4}, 0.1, 0.1);
+  add_node<2>(mesh, {0.2, 0.2}, NodeKind::fluid, 0.1);  // exactly on a lattice node
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_EQ(stats.nodes_removed, 1u);
+  EXPECT_EQ(mesh.nodes.size(), 25u);
+  EXPECT_EQ(stats.isolated_nodes, 0u);
+  for (const auto& element : mesh.elements.nodes)
+    for (const auto i : element) ASSERT_LT(static_cast<std::size_t>(i), mesh.nodes.size());
 }
 
 }  // namespace

@@ -34,11 +34,11 @@ std::vector<MapLayer> map_layers(const mon::EnvelopeMaps& maps) {
   };
 }
 
-std::array<double, 6> crs_geotransform(const mon::OutputGrid& grid, const Georef& georef) {
+std::array<double, 6> crs_geotransform(const mon::OutputGrid& grid, const formats::Georef& georef) {
   return {grid.west + georef.origin[0], grid.cell_size, 0.0, grid.north + georef.origin[1], 0.0, -grid.cell_size};
 }
 
-void write_geotiff(const std::filesystem::path& path, const mon::OutputGrid& grid, const Georef& georef,
+void write_geotiff(const std::filesystem::path& path, const mon::OutputGrid& grid, const formats::Georef& georef,
                    const MapLayer& layer) {
   GDALAllRegister();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "postproc/georef_reader.hpp"
+#include "formats/georef.hpp"
 #include "solver/monitors/envelopes.hpp"
 
 namespace slidewave::postproc {
@@ -29,10 +29,10 @@ struct MapLayer {
 std::vector<MapLayer> map_layers(const solver::monitors::EnvelopeMaps& maps);
 
 // GDAL geotransform of the output grid in the CRS.
-std::array<double, 6> crs_geotransform(const solver::monitors::OutputGrid& grid, const Georef& georef);
+std::array<double, 6> crs_geotransform(const solver::monitors::OutputGrid& grid, const formats::Georef& georef);
 
 // Writes one layer as a GeoTIFF at `path` (the caller makes it atomic).
-void write_geotiff(const std::filesystem::path& path, const solver::monitors::OutputGrid& grid, const Georef& georef,
+void write_geotiff(const std::filesystem::path& path, const solver::monitors::OutputGrid& grid, const formats::Georef& georef,
                    const MapLayer& layer);
 
 }  // namespace slidewave::postproc

@@ -364,7 +364,7 @@ void write_probes_nc(const std::filesystem::path& path, const Series& series, co
   nc.close();
 }
 
-void write_maxima_nc(const std::filesystem::path& path, const mon::EnvelopeMaps& maps, const Georef& georef) {
+void write_maxima_nc(const std::filesystem::path& path, const mon::EnvelopeMaps& maps, const formats::Georef& georef) {
   const mon::OutputGrid& grid = maps.grid;
   const auto gt = crs_geotransform(grid, georef);
   NcFile nc(path);

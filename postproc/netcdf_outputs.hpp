@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "postproc/georef_reader.hpp"
+#include "formats/georef.hpp"
 #include "postproc/series.hpp"
 #include "solver/monitors/envelopes.hpp"
 
@@ -43,6 +43,6 @@ void write_sections_nc(const std::filesystem::path& path, const Series& series,
 void write_probes_nc(const std::filesystem::path& path, const Series& series,
                      const std::vector<ProbeLocation>& probes, const std::string& crs_wkt);
 void write_maxima_nc(const std::filesystem::path& path, const solver::monitors::EnvelopeMaps& maps,
-                     const Georef& georef);
+                     const formats::Georef& georef);
 
 }  // namespace slidewave::postproc

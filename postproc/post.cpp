@@ -40,8 +40,8 @@ std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOpti
   const auto overwrite = options.overwrite ? formats::Overwrite::allow : formats::Overwrite::forbid;
 
   // Everything that can be wrong with the inputs is checked before the first file is written.
-  std::optional<Georef> georef;
-  if (config.terrain || fs::exists(paths.georef)) georef = read_georef(paths.georef);
+  std::optional<formats::Georef> georef;
+  if (config.terrain || fs::exists(paths.georef)) georef = formats::read_georef(paths.georef);
   if (!fs::exists(paths.monitors))
     throw InputError(Diagnostic{paths.monitors, 0, "", "missing: run `slidewave run` first"});
   const bool maps = fs::exists(paths.envelopes);

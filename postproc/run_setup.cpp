@@ -18,9 +18,9 @@ using formats::Diagnostic;
 namespace {
 
 // The area the run covers in CRS units: the AOI, or the DEM extent without one.
-std::array<double, 4> domain_of(const formats::CaseConfig& config, const Georef& georef) {
-  const auto& gt = georef.dem_geotransform;
-  std::array<double, 4> dem{gt[0], gt[3] + georef.dem_ny * gt[5], gt[0] + georef.dem_nx * gt[1], gt[3]};
+std::array<double, 4> domain_of(const formats::CaseConfig& config, const formats::Georef& georef) {
+  const auto& gt = georef.dem_grid.geotransform;
+  std::array<double, 4> dem{gt[0], gt[3] + georef.dem_grid.rows * gt[5], gt[0] + georef.dem_grid.columns * gt[1], gt[3]};
   std::array<double, 4> aoi = config.terrain ? config.terrain->aoi : georef.aoi;
   if (aoi[2] <= aoi[0] || aoi[3] <= aoi[1]) return dem;
   return {std::max(aoi[0], dem[0]), std::max(aoi[1], dem[1]), std::min(aoi[2], dem[2]), std::min(aoi[3], dem[3])};
@@ -34,7 +34,7 @@ std::string point_text(double x, double y) { return fmt::format("({:.2f}, {:.2f}
 
 }  // namespace
 
-mon::OutputGrid make_output_grid(const formats::CaseConfig& config, const Georef& georef) {
+mon::OutputGrid make_output_grid(const formats::CaseConfig& config, const formats::Georef& georef) {
   if (!config.terrain) throw std::invalid_argument("the output raster needs a [terrain] case");
   const RasterSampler dem(config.terrain->dem);
   std::optional<RasterSampler> failure;
@@ -58,7 +58,7 @@ mon::OutputGrid make_output_grid(const formats::CaseConfig& config, const Georef
       const double x = west + (i + 0.5) * r, y = north - (j + 0.5) * r;
       double z = dem.at(x, y);
       if (failure) z = std::fmin(z, failure->at(x, y));  // fmin: a NaN failure surface keeps the DEM
-      grid.bed[grid.index(i, j)] = z - georef.origin_z;
+      grid.bed[grid.index(i, j)] = z;  // elevations are not shifted (formats/georef.hpp)
     }
   return grid;
 }
@@ -127,16 +127,15 @@ std::vector<mon::MaterialRole> material_roles(const formats::CaseConfig& config,
 }
 
 mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std::vector<std::string>& material_names,
-                                   const std::optional<Georef>& georef, int dimension) {
+                                   const std::optional<formats::Georef>& georef, int dimension) {
   mon::MonitorSpec spec;
   spec.roles = material_roles(config, material_names);
   spec.wet_threshold = config.output.wet_threshold;
   const double ox = georef ? georef->origin[0] : 0.0, oy = georef ? georef->origin[1] : 0.0;
-  const double oz = georef ? georef->origin_z : 0.0;
   for (const auto& p : config.probes) {
     mon::ProbeSpec probe{p.name, {}, !p.z.has_value()};
-    if (dimension == 3) probe.position = {p.x - ox, p.y - oy, p.z.value_or(0.0) - oz};
-    else probe.position = {p.x - ox, p.z.value_or(0.0) - oz, 0.0};  // 2D: (x, elevation)
+    if (dimension == 3) probe.position = {p.x - ox, p.y - oy, p.z.value_or(0.0)};
+    else probe.position = {p.x - ox, p.z.value_or(0.0), 0.0};  // 2D: (x, elevation)
     spec.probes.push_back(probe);
   }
   std::vector<Diagnostic> problems;
@@ -150,7 +149,7 @@ mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std:
   return spec;
 }
 
-std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, const std::optional<Georef>& georef) {
+std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, const std::optional<formats::Georef>& georef) {
   std::vector<Diagnostic> problems;
   if (!config.terrain) {  // lab cases: the domain is the mesh (the run checks it)
     resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems);

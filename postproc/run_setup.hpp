@@ -9,7 +9,7 @@
 
 #include "formats/case_config.hpp"
 #include "formats/errors.hpp"
-#include "postproc/georef_reader.hpp"
+#include "formats/georef.hpp"
 #include "solver/monitors/monitor_spec.hpp"
 
 namespace slidewave::postproc {
@@ -17,7 +17,7 @@ namespace slidewave::postproc {
 // The output raster of the maps: resolution [output].raster_resolution (0: the DEM's cell
 // size), corners on DEM cell corners, covering the AOI (the whole DEM without one), in
 // local coordinates; bed = the DEM, lowered to the failure surface where it is below.
-solver::monitors::OutputGrid make_output_grid(const formats::CaseConfig& config, const Georef& georef);
+solver::monitors::OutputGrid make_output_grid(const formats::CaseConfig& config, const formats::Georef& georef);
 
 // Sections of the case as CRS polylines: `line`, or the line features of `file`/`layer`.
 // A file whose CRS differs from `crs_wkt` (when given) is an error.
@@ -37,13 +37,13 @@ std::vector<solver::monitors::MaterialRole> material_roles(const formats::CaseCo
 // cases (their coordinates are already local) and then there are no maps.
 solver::monitors::MonitorSpec make_monitor_spec(const formats::CaseConfig& config,
                                                 const std::vector<std::string>& material_names,
-                                                const std::optional<Georef>& georef, int dimension);
+                                                const std::optional<formats::Georef>& georef, int dimension);
 
 // Bad monitor input, every problem at once (empty: all good): a section outside the domain
 // (a vertex outside the AOI or the DEM), a probe outside the domain or below the terrain,
 // a section file in a CRS other than the case's (the DEM's). Reads the DEM, not the
 // georeference, so `validate` can call it before `prep`; `georef` (when present) gives the CRS.
 std::vector<formats::Diagnostic> check_monitor_inputs(const formats::CaseConfig& config,
-                                                      const std::optional<Georef>& georef);
+                                                      const std::optional<formats::Georef>& georef);
 
 }  // namespace slidewave::postproc

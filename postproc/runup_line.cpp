@@ -18,7 +18,7 @@ namespace mon = solver::monitors;
 namespace {
 
 // A labelled in-memory raster polygonized into an in-memory layer (field "label").
-DatasetPtr polygonize(const mon::OutputGrid& grid, const Georef& georef, const std::vector<std::int32_t>& labels,
+DatasetPtr polygonize(const mon::OutputGrid& grid, const formats::Georef& georef, const std::vector<std::int32_t>& labels,
                       const OGRSpatialReference* srs) {
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
   DatasetPtr raster(mem->Create("", grid.nx, grid.ny, 1, GDT_Int32, nullptr));
@@ -41,7 +41,7 @@ DatasetPtr polygonize(const mon::OutputGrid& grid, const Georef& georef, const s
 
 }  // namespace
 
-void write_runup_geojson(const std::filesystem::path& path, const mon::EnvelopeMaps& maps, const Georef& georef) {
+void write_runup_geojson(const std::filesystem::path& path, const mon::EnvelopeMaps& maps, const formats::Georef& georef) {
   GDALAllRegister();
   const mon::OutputGrid& grid = maps.grid;
   OGRSpatialReference srs;

@@ -11,12 +11,12 @@
 
 #include <filesystem>
 
-#include "postproc/georef_reader.hpp"
+#include "formats/georef.hpp"
 #include "solver/monitors/envelopes.hpp"
 
 namespace slidewave::postproc {
 
 void write_runup_geojson(const std::filesystem::path& path, const solver::monitors::EnvelopeMaps& maps,
-                         const Georef& georef);
+                         const formats::Georef& georef);
 
 }  // namespace slidewave::postproc

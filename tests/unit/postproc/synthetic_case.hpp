@@ -13,7 +13,7 @@
 #include <string>
 
 #include "formats/case_config.hpp"
-#include "postproc/georef_reader.hpp"
+#include "formats/georef.hpp"
 #include "postproc/gdal_handles.hpp"
 #include "postproc/run_setup.hpp"
 #include "solver/monitors/envelope_file.hpp"
@@ -67,7 +67,7 @@ inline void write_dem(const fs::path& path, double lowering = 0.0) {
 struct SyntheticCase {
   fs::path dir;
   formats::CaseConfig config;
-  Georef georef;
+  formats::Georef georef;
   solver::monitors::MonitorTable table;
   double crossed_volume_expected = 0.0;  // m3 beyond the section at the end
 };
@@ -99,11 +99,12 @@ inline SyntheticCase make_case(const std::string& tag) {
   c.georef.crs_wkt = utm11n_wkt();
   c.georef.epsg = 32611;
   c.georef.origin = {kOriginX, kOriginY};
-  c.georef.dem_geotransform = {kWest, kCell, 0, kNorth, 0, -kCell};
-  c.georef.dem_nx = kNx;
-  c.georef.dem_ny = kNy;
+  c.georef.crs_name = "WGS 84 / UTM zone 11N";
+  c.georef.dem_grid.geotransform = {kWest, kCell, 0, kNorth, 0, -kCell};
+  c.georef.dem_grid.columns = kNx;
+  c.georef.dem_grid.rows = kNy;
   c.georef.aoi = cfg.terrain->aoi;
-  write_georef(c.dir / "build" / "georef.json", c.georef);
+  formats::write_georef(c.georef, c.dir / "build" / "georef.json");
   return c;
 }
 

@@ -75,11 +75,13 @@ def series_figure(time, stations, panels, title, path):
 
 
 def hillshade(z, cell, azimuth=315.0, altitude=45.0):
-    dzdy, dzdx = np.gradient(z, cell)
-    slope = np.arctan(np.hypot(dzdx, dzdy))
-    aspect = np.arctan2(-dzdx, dzdy)
+    """Lambertian shading of a north-up DEM: the cosine between the surface normal and the
+    direction of a sun at `azimuth` (degrees clockwise from north) and `altitude`."""
+    dz_drow, dz_dcol = np.gradient(np.nan_to_num(z, nan=np.nanmean(z)), cell)
+    dz_deast, dz_dnorth = dz_dcol, -dz_drow  # rows run southwards
     az, alt = math.radians(azimuth), math.radians(altitude)
-    shade = np.sin(alt) * np.cos(slope) + np.cos(alt) * np.sin(slope) * np.cos(az - aspect)
+    sun = (math.sin(az) * math.cos(alt), math.cos(az) * math.cos(alt), math.sin(alt))
+    shade = (-dz_deast * sun[0] - dz_dnorth * sun[1] + sun[2]) / np.sqrt(dz_deast**2 + dz_dnorth**2 + 1.0)
     return np.clip(shade, 0, 1)
 
 
@@ -130,7 +132,7 @@ def plot_maps(out, dem_path):
             dem = gdal.Warp("", dem_path, format="MEM", outputBounds=(extent[0], extent[2], extent[1], extent[3]),
                             xRes=gt[1], yRes=-gt[5], resampleAlg="bilinear")
             z = dem.GetRasterBand(1).ReadAsArray().astype(float)
-            ax.imshow(hillshade(z, gt[1]), cmap="gray", extent=extent, interpolation="bilinear")
+            ax.imshow(hillshade(z, gt[1]), cmap="gray", vmin=0, vmax=1, extent=extent, interpolation="bilinear")
         if name == "bed_change":
             limit = np.nanmax(np.abs(values)) if np.isfinite(values).any() else 1.0
             image = ax.imshow(values, cmap=cmap, extent=extent, alpha=0.8, vmin=-limit, vmax=limit)

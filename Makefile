@@ -1,5 +1,6 @@
 # Thin wrapper over CMake. `make demo` and `make test` are the two commands of the README:
 # each installs the system packages (scripts/setup), configures, builds, then runs.
+# `make validate` runs the cases against their references (docs/validation.md).
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 BUILD_TYPE ?= Release
@@ -22,6 +23,12 @@ test: build
 
 demo: build
 	@$(MAKE) --no-print-directory -C cases/demo SLIDEWAVE=$(abspath $(BUILD_DIR))/cli/slidewave
+
+# Every case with a `validate` target (cases/README.md), at its CI or medium resolution
+# (RES=... overrides), aggregated into docs/validation.md (generated, never edited by hand).
+validate: build
+	@/usr/bin/python3 scripts/validation_report.py --slidewave $(abspath $(BUILD_DIR))/cli/slidewave \
+	  $(if $(RES),--res $(RES)) $(foreach c,$(CASES),--case $(c))
 
 bench: build
 	@$(MAKE) --no-print-directory -C bench BUILD_DIR=$(abspath $(BUILD_DIR))

@@ -3,11 +3,13 @@
 # join as they land.
 SLIDEWAVE ?= slidewave
 
-.PHONY: all validate clean
+.PHONY: all check clean
 
-all: validate
+# `check`, not `validate`: the `validate` target of a case means out/validation.json
+# (cases/README.md), which the demo does not write yet.
+all: check
 
-validate:
+check:
 	$(SLIDEWAVE) validate case.toml
 
 clean:

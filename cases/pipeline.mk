@@ -1,0 +1,59 @@
+# The stage rules every multi-resolution case shares (cases/README.md is the contract).
+# A case's Makefile sets, then includes this file:
+#   RESOLUTIONS      the names it accepts for RES (e.g. demo medium paper)
+#   RES              the default resolution (what `make validate` at the top runs)
+#   VARIANT_<res>    scripts/case_variant.py overrides of ./case.toml for that resolution
+#   INPUTS           the input files of prep (a change re-meshes)
+#   VALIDATE         the case's script: `$(VALIDATE) RES_DIR out/validation.json`
+#
+# Each resolution lives in its own folder (RES/: case.toml derived from ./case.toml, then
+# build/, run/, out/ of the stages, logs/ with one /usr/bin/time -v log per stage), so the
+# resolutions never overwrite each other. Stage targets are files: a stage re-runs when its
+# inputs are newer. A stage's time log is its completion stamp, renamed into place only when
+# the stage succeeded, so a failed or interrupted stage is re-run by the next make.
+SLIDEWAVE ?= $(abspath $(dir $(lastword $(MAKEFILE_LIST)))../build/cli/slidewave)
+PYTHON ?= /usr/bin/python3
+SLIDEWAVE_FLAGS ?= --progress=never --overwrite
+RUN_FLAGS ?=
+TIME := /usr/bin/time -v -o
+SCRIPTS := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))../scripts)
+
+ifeq ($(filter $(RES),$(RESOLUTIONS)),)
+$(error RES must be one of: $(RESOLUTIONS) (got '$(RES)'))
+endif
+R := $(RES)
+
+.PHONY: all case prep run post validate clean clean-all
+all: validate
+
+case: $(R)/case.toml
+prep: $(R)/logs/prep.time
+run: $(R)/logs/run.time
+post: $(R)/logs/post.time
+validate: out/validation.json
+
+# The variant is rewritten only when its text changes (case_variant.py keeps the file
+# otherwise), so editing the Makefile does not re-mesh.
+$(R)/case.toml: case.toml Makefile $(SCRIPTS)/case_variant.py
+	@$(PYTHON) $(SCRIPTS)/case_variant.py case.toml $@ $(VARIANT_$(RES))
+
+$(R)/logs/prep.time: $(R)/case.toml $(INPUTS)
+	@mkdir -p $(R)/logs
+	$(TIME) $@.partial $(SLIDEWAVE) prep $(SLIDEWAVE_FLAGS) $(R)/case.toml
+	@mv $@.partial $@
+
+$(R)/logs/run.time: $(R)/logs/prep.time $(R)/case.toml
+	$(TIME) $@.partial $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) $(RUN_FLAGS) $(R)/case.toml
+	@mv $@.partial $@
+
+$(R)/logs/post.time: $(R)/logs/run.time
+	$(TIME) $@.partial $(SLIDEWAVE) post $(SLIDEWAVE_FLAGS) $(R)/case.toml
+	@mv $@.partial $@
+
+out/validation.json: $(R)/logs/post.time $(VALIDATE) $(SCRIPTS)/validation_tools.py
+	$(PYTHON) $(VALIDATE) $(R) $@
+
+clean:
+	rm -rf $(R) out
+clean-all:
+	rm -rf $(RESOLUTIONS) out

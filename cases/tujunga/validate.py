@@ -1,0 +1,169 @@
+#!/usr/bin/python3
+"""Big Tujunga: checks of the pipeline on real terrain (no observations exist for this
+hypothetical event, so the references are the inputs themselves).
+
+    validate.py RUN_DIR OUT_JSON
+
+  mesh vs raster volumes   build/prep_report.json: slide and water volumes of the mesh against
+                           the raster-integrated ones (issue 5: within 1 %).
+  maps on the DEM's grid   out/maps/eta_max.tif has the DEM's CRS (OGRSpatialReference::IsSame)
+                           and its cell corners fall on DEM cell corners (offset in cells).
+  lake where the DEM says  the cells wet at t = 0 in run/envelopes.h5 (initial_h) against the
+                           DEM's lake (cells below the level, connected to the seed, east of the
+                           dam): intersection over union, computed on the map grid. A map shifted
+                           by one cell or flipped loses most of the narrow canyon lake.
+  volume conservation      max |V(t) - V(0)| / V(0) per material over the run (issue 7: 2 %).
+
+Plot: out/validation/lake_overlay.png (DEM lake outline on the initial wet cells).
+"""
+import glob
+import json
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+from osgeo import gdal, ogr, osr
+from scipy import ndimage
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+import validation_tools as vt  # noqa: E402
+
+gdal.UseExceptions()
+
+
+def snapshot_volumes(run_dir):
+    series = {}
+    for path in sorted(glob.glob(os.path.join(run_dir, "run", "snapshots", "step_*.h5"))):
+        with h5py.File(path, "r") as f:
+            names = f.attrs["material_names"]
+            names = (names.decode() if isinstance(names, bytes) else str(names)).splitlines()
+            p = f["coordinates"][()][f["connectivity"][()]]
+            material = f["element_material"][()]
+        volume = np.abs(np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
+                                  p[:, 3] - p[:, 0])) / 6.0
+        for i, name in enumerate(names):
+            series.setdefault(name, []).append(float(volume[material == i].sum()))
+    return series
+
+
+def monitor_volumes(path, materials):
+    out = {}
+    with h5py.File(path, "r") as f:
+        for m in materials:
+            column = next((c for c in f.keys() if c.startswith("volume") and c.endswith(m)), None)
+            if column is not None:
+                out[m] = (f[column][()].astype(float), f"monitor column {column}, every step")
+    return out
+
+
+def dem_lake_on_grid(dem_path, map_ds, level, seed, dam_path):
+    """The DEM's lake (below level, connected to the seed, not under the dam) on the map grid."""
+    warped = gdal.Warp("", dem_path, format="MEM", outputBounds=bounds(map_ds),
+                       xRes=map_ds.GetGeoTransform()[1], yRes=-map_ds.GetGeoTransform()[5],
+                       resampleAlg="average")
+    z = warped.GetRasterBand(1).ReadAsArray().astype(float)
+    gt = warped.GetGeoTransform()
+    dam = gdal.GetDriverByName("MEM").Create("", warped.RasterXSize, warped.RasterYSize, 1, gdal.GDT_Byte)
+    dam.SetGeoTransform(gt)
+    dam.SetProjection(warped.GetProjection())
+    gdal.RasterizeLayer(dam, [1], ogr.Open(dam_path).GetLayer(0), burn_values=[1], options=["ALL_TOUCHED=TRUE"])
+    below = (z < level) & (dam.GetRasterBand(1).ReadAsArray() == 0)
+    labels, _ = ndimage.label(below)
+    col, row = int((seed[0] - gt[0]) / gt[1]), int((seed[1] - gt[3]) / gt[5])
+    return labels == labels[row, col] if labels[row, col] else np.zeros_like(below)
+
+
+def bounds(ds):
+    gt = ds.GetGeoTransform()
+    return (gt[0], gt[3] + gt[5] * ds.RasterYSize, gt[0] + gt[1] * ds.RasterXSize, gt[3])
+
+
+def initial_wet_on_map(run_dir, map_ds, threshold):
+    """initial_h of run/envelopes.h5 (local frame) placed on the map grid through georef.json."""
+    with open(os.path.join(run_dir, "build", "georef.json"), encoding="utf-8") as f:
+        origin = json.load(f)["origin"]
+    with h5py.File(os.path.join(run_dir, "run", "envelopes.h5"), "r") as f:
+        west, north = float(f.attrs["west"]) + origin[0], float(f.attrs["north"]) + origin[1]
+        h0 = f["initial_h"][()]
+    gt = map_ds.GetGeoTransform()
+    if abs(west - gt[0]) > 1e-6 * gt[1] or abs(north - gt[3]) > 1e-6 * gt[1] or h0.shape != (
+            map_ds.RasterYSize, map_ds.RasterXSize):
+        raise SystemExit(f"validate.py: envelopes.h5 grid ({west}, {north}, {h0.shape}) is not the map's "
+                         f"({gt[0]}, {gt[3]}, {(map_ds.RasterYSize, map_ds.RasterXSize)})")
+    return np.nan_to_num(h0, nan=0.0) > threshold
+
+
+def save_overlay(path, dem_lake, wet, gt):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    extent = (gt[0], gt[0] + gt[1] * wet.shape[1], gt[3] + gt[5] * wet.shape[0], gt[3])
+    fig, ax = plt.subplots(figsize=(7, 6))
+    ax.imshow(np.where(wet, 1.0, np.nan), extent=extent, cmap="Blues", vmin=0, vmax=1.5)
+    ax.contour(np.flipud(dem_lake.astype(float)), levels=[0.5], colors="red", linewidths=0.8,
+               extent=extent, origin="lower")
+    ax.set(title="Tujunga: wet at t = 0 (blue) and the DEM's lake (red)", xlabel="E (m, UTM 11N)",
+           ylabel="N (m)")
+    fig.tight_layout()
+    fig.savefig(path + ".partial.png", dpi=110)
+    plt.close(fig)
+    os.replace(path + ".partial.png", path)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    run_dir, out_json = sys.argv[1], sys.argv[2]
+    case_path = os.path.join(run_dir, "case.toml")
+    with open(case_path, "rb") as f:
+        case = tomllib.load(f)
+    resolve = lambda p: os.path.normpath(os.path.join(run_dir, p))  # noqa: E731
+    q = []
+
+    with open(os.path.join(run_dir, "build", "prep_report.json"), encoding="utf-8") as f:
+        report = json.load(f)
+    for part, v in sorted(report.get("volumes", {}).items()):
+        q.append(vt.at_most(f"{part} volume, mesh vs raster", abs(v["relative_difference_percent"]), 1.0, "%",
+                            "raster-integrated (issue 5)", f"mesh {v['mesh']:.4g} m3, raster {v['raster']:.4g} m3"))
+
+    map_ds = gdal.Open(os.path.join(run_dir, "out", "maps", "eta_max.tif"))
+    dem_ds = gdal.Open(resolve(case["terrain"]["dem"]))
+    same_crs = osr.SpatialReference(wkt=map_ds.GetProjection()).IsSame(dem_ds.GetSpatialRef())
+    q.append(vt.at_least("map CRS is the DEM's (IsSame)", 1.0 if same_crs else 0.0, 1.0, "", "DEM CRS"))
+    mg, dg = map_ds.GetGeoTransform(), dem_ds.GetGeoTransform()
+    shift = max(abs(((mg[0] - dg[0]) / dg[1] + 0.5) % 1.0 - 0.5), abs(((mg[3] - dg[3]) / dg[5] + 0.5) % 1.0 - 0.5))
+    q.append(vt.at_most("map cell corners off the DEM's grid", shift, 1e-6, "DEM cells", "0 (DESIGN: aligned)"))
+
+    threshold = float(case.get("output", {}).get("wet_threshold", 0.01))
+    lake = dem_lake_on_grid(resolve(case["terrain"]["dem"]), map_ds, float(case["reservoir"]["level"]),
+                            case["reservoir"]["seed"], resolve(case["dam"]["footprint"]))
+    wet = initial_wet_on_map(run_dir, map_ds, threshold)
+    iou = float((lake & wet).sum() / max((lake | wet).sum(), 1))
+    q.append(vt.at_least("initial lake vs DEM lake (intersection over union)", iou, 0.8, "",
+                         "DEM below the level, connected to the seed",
+                         f"{int(wet.sum())} wet cells, {int(lake.sum())} DEM lake cells"))
+    overlay = os.path.join(run_dir, "out", "validation", "lake_overlay.png")
+    save_overlay(overlay, lake, wet, mg)
+
+    materials = [case["parts"][p]["material"] for p in ("water", "landslide")]
+    from_monitors = monitor_volumes(os.path.join(run_dir, "run", "monitors.h5"), materials)
+    snaps = snapshot_volumes(run_dir) if len(from_monitors) < len(materials) else {}
+    for m in materials:
+        values, source = from_monitors.get(m, (np.array(snaps.get(m, [])), "element volumes of the snapshots"))
+        drift = float(np.max(np.abs(values - values[0])) / values[0] * 100) if len(values) > 1 and values[0] > 0 else None
+        q.append(vt.at_most(f"volume change of {m} over the run (max)", drift, 2.0, "%", "conserved (issue 7)", source))
+
+    vt.write_validation(out_json, "tujunga", os.path.basename(os.path.normpath(run_dir)), q,
+                        reference="the inputs (hypothetical event, no observations)",
+                        mesh_size_m=case["mesh"]["size"], resources=vt.stage_resources(os.path.join(run_dir, "logs")),
+                        plots=[os.path.relpath(overlay, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
+                               os.path.relpath(os.path.join(run_dir, "out", "plots", "map_eta_max.png"),
+                                               os.path.join(os.path.dirname(os.path.abspath(out_json)), ".."))])
+
+
+if __name__ == "__main__":
+    main()

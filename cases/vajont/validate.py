@@ -1,0 +1,281 @@
+#!/usr/bin/python3
+"""Vajont: measure the paper's quantities (Franci et al. Table 1 and Sec. 4) from one run.
+
+    validate.py RUN_DIR OUT_JSON
+
+RUN_DIR is the folder of the resolution's case file (demo/, medium/ or paper/) with its
+run/ and out/ written by `slidewave run` and `slidewave post`. Every number is computed
+here from those files; the references and accepted ranges are the paper's and Table 1's:
+
+  landslide volume      of the mesh (build/prep_report.json). Table 1: 270-300e6 m3.
+  slide peak speed      max over snapshots of the 90th percentile of the rock nodes' speed
+                        (robust against a few isolated fast nodes). Table 1: 15-30 m/s;
+                        Sec. 4.4: front ~15, top 25-30 m/s.
+  time of that peak     Sec. 4.4: between 15 and 25 s.
+  slide duration        first time after the peak when the 90th percentile speed falls below
+                        2 m/s (the slide has "almost zero velocity at every section").
+                        Table 1: 30-45 s (Muller 1964; Selli & Trevisan 45 s); paper 30-35 s.
+  max runup, north flank  max of out/maps/eta_max.tif north of the old river axis (the
+                        `slide_axis` section line) along the slide. Paper Sec. 4.8: 910 m;
+                        observed 200-250 m above the lake (Table 1): 900-950 m a.s.l.
+  first overtopping     first time the `dam_crown` gauge's water surface exceeds the crest
+                        (725 m). Paper Sec. 4.7: about 12 s; accepted +-5 s.
+  peak discharge at B   max of section B's water discharge (positive westward, over the dam).
+                        Table 1: about 1e5 m3/s; accepted within a factor 2.
+  overtopped volume     time integral of B's positive discharge. Table 1: about 25e6 m3
+                        (observed); the issue accepts 25-50e6 m3.
+  wave at F, G, H       max over time of the section's highest water point minus the initial
+                        level. Sec. 4.6: "more than 40 m" at all three.
+  volume conservation   max over the run of |V(t) - V(0)| / V(0) per material, from the
+                        monitor columns when the run writes volumes every step, otherwise
+                        from the element volumes of every snapshot. Issue 7: within 2 %.
+
+Plots (out/validation/*.png): slide speed, dam level and hydrograph, levels at F, G, H, volumes.
+Needs Debian's python3 with numpy, h5py, matplotlib and GDAL (scripts/setup installs them).
+"""
+import glob
+import json
+import math
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+import validation_tools as vt  # noqa: E402
+
+PAPER = "Franci et al., Vajont Part 1"
+STOPPED_SPEED = 2.0   # m/s: 90 % of the rock slower than this counts as stopped
+
+
+def read_monitors(path):
+    """All root datasets of run/monitors.h5 as numpy arrays, by column name."""
+    columns = {}
+    with h5py.File(path, "r") as f:
+        for name, item in f.items():
+            if isinstance(item, h5py.Dataset) and item.ndim == 1:
+                columns[name] = item[()].astype(float)
+    return columns
+
+
+def snapshot_series(run_dir, rock, water):
+    """Per snapshot: time, 90th percentile and mean rock speed, volume per material."""
+    rows = []
+    for path in sorted(glob.glob(os.path.join(run_dir, "run", "snapshots", "step_*.h5"))):
+        with h5py.File(path, "r") as f:
+            names = f.attrs["material_names"]
+            names = (names.decode() if isinstance(names, bytes) else str(names)).splitlines()
+            x = f["coordinates"][()]
+            cells = f["connectivity"][()]
+            v = f["velocity"][()]
+            node_material = f["node_material"][()]
+            isolated = f["isolated"][()] if "isolated" in f else np.zeros(len(x), np.uint8)
+            element_material = f["element_material"][()]
+            time = float(f.attrs["time"])
+        index = {n: i for i, n in enumerate(names)}
+        speed = np.linalg.norm(v, axis=1)
+        rock_nodes = (node_material == index.get(rock, -2)) & (isolated == 0)
+        p = x[cells]  # e x 4 x 3
+        volume = np.abs(np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
+                                  p[:, 3] - p[:, 0])) / 6.0
+        rows.append({
+            "time": time,
+            "rock_p90": float(np.percentile(speed[rock_nodes], 90)) if rock_nodes.any() else math.nan,
+            "rock_mean": float(speed[rock_nodes].mean()) if rock_nodes.any() else math.nan,
+            "volume_rock": float(volume[element_material == index.get(rock, -2)].sum()),
+            "volume_water": float(volume[element_material == index.get(water, -2)].sum()),
+        })
+    return rows
+
+
+def first_time_above(t, values, threshold):
+    above = np.nonzero(np.nan_to_num(values, nan=-np.inf) > threshold)[0]
+    return float(t[above[0]]) if len(above) else None
+
+
+def north_flank_runup(maps_dir, axis_line):
+    """Highest eta_max north of the river axis, between the axis line's west and east ends."""
+    from osgeo import gdal
+    gdal.UseExceptions()
+    ds = gdal.Open(os.path.join(maps_dir, "eta_max.tif"))
+    band = ds.GetRasterBand(1)
+    eta = band.ReadAsArray().astype(float)
+    eta[eta == band.GetNoDataValue()] = np.nan
+    gt = ds.GetGeoTransform()
+    e = gt[0] + gt[1] * (np.arange(ds.RasterXSize) + 0.5)
+    n = gt[3] + gt[5] * (np.arange(ds.RasterYSize) + 0.5)
+    line = np.array(axis_line, float)
+    axis_n = np.interp(e, line[:, 0], line[:, 1])
+    inside = (e >= line[0, 0]) & (e <= line[-1, 0])
+    north = (n[:, None] > axis_n[None, :]) & inside[None, :]
+    values = eta[north]
+    return float(np.nanmax(values)) if np.isfinite(values).any() else None
+
+
+def volume_drift(t, volumes):
+    volumes = np.asarray(volumes, float)
+    if len(volumes) < 2 or not volumes[0] > 0:
+        return None
+    return float(np.max(np.abs(volumes - volumes[0])) / volumes[0] * 100.0)
+
+
+def plot(out_dir, monitors, snaps, level, crest):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(out_dir, exist_ok=True)
+    written = []
+    t = monitors.get("time")
+
+    def save(fig, name):
+        path = os.path.join(out_dir, name)
+        fig.tight_layout()
+        fig.savefig(path + ".partial.png", dpi=110)
+        plt.close(fig)
+        os.replace(path + ".partial.png", path)
+        written.append(path)
+
+    if snaps:
+        ts = [s["time"] for s in snaps]
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        ax.plot(ts, [s["rock_p90"] for s in snaps], label="rock speed, 90th percentile")
+        ax.plot(ts, [s["rock_mean"] for s in snaps], label="rock speed, mean")
+        ax.axhspan(15, 30, color="0.85", label="Table 1: 15-30 m/s")
+        ax.axvspan(15, 25, color="tab:orange", alpha=0.15, label="paper: peak 15-25 s")
+        ax.set(xlabel="time since release (s)", ylabel="speed (m/s)", title="Vajont: slide speed")
+        ax.legend(fontsize=8)
+        save(fig, "slide_speed.png")
+    if t is not None and "section.B.water_discharge" in monitors:
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+        if "gauge.dam_crown.eta" in monitors:
+            a1.plot(t, monitors["gauge.dam_crown.eta"], label="dam_crown gauge")
+        if "section.B.water_max_level" in monitors:
+            a1.plot(t, monitors["section.B.water_max_level"], label="section B, highest water")
+        a1.axhline(crest, color="k", ls="--", lw=0.8, label=f"crest {crest:g} m")
+        a1.axvline(12, color="tab:red", ls=":", label="paper: overtopping ~12 s")
+        a1.set(ylabel="m a.s.l.", title="Vajont: water at the dam (Fig. 20)")
+        a1.legend(fontsize=8)
+        a2.plot(t, monitors["section.B.water_discharge"], label="section B (westward +)")
+        if "section.downstream.water_discharge" in monitors:
+            a2.plot(t, monitors["section.downstream.water_discharge"], label="100 m downstream")
+        a2.axhline(1e5, color="tab:red", ls=":", label="Table 1: ~1e5 m3/s")
+        a2.set(xlabel="time since release (s)", ylabel="discharge (m3/s)")
+        a2.legend(fontsize=8)
+        save(fig, "dam_hydrograph.png")
+    if t is not None:
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        for s in "FGH":
+            key = f"section.{s}.water_max_level"
+            if key in monitors:
+                ax.plot(t, monitors[key] - level, label=f"section {s}")
+        ax.axhline(40, color="tab:red", ls=":", label="paper: > +40 m")
+        ax.set(xlabel="time since release (s)", ylabel="highest water above 700 m (m)",
+               title="Vajont: upstream wave (Fig. 19)")
+        ax.legend(fontsize=8)
+        save(fig, "upstream_wave.png")
+    if snaps:
+        ts = [s["time"] for s in snaps]
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        for key, label in (("volume_rock", "rock"), ("volume_water", "water")):
+            v = np.array([s[key] for s in snaps])
+            if v[0] > 0:
+                ax.plot(ts, (v / v[0] - 1) * 100, label=label)
+        ax.axhspan(-2, 2, color="0.9", label="+-2 %")
+        ax.set(xlabel="time since release (s)", ylabel="volume change (%)", title="Vajont: volumes")
+        ax.legend(fontsize=8)
+        save(fig, "volumes.png")
+    return written
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    run_dir, out_json = sys.argv[1], sys.argv[2]
+    with open(os.path.join(run_dir, "case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    level, crest = float(case["reservoir"]["level"]), float(case["dam"]["crest"])
+    rock = case["parts"]["landslide"]["material"]
+    water = case["parts"]["water"]["material"]
+    axis = next(s["line"] for s in case["sections"] if s["name"] == "slide_axis")
+
+    monitors = read_monitors(os.path.join(run_dir, "run", "monitors.h5"))
+    t = monitors["time"]
+    snaps = snapshot_series(run_dir, rock, water)
+    q = []
+
+    # The slide and the lake as meshed by prep (Table 1: 270-300 million m3 of rock).
+    with open(os.path.join(run_dir, "build", "prep_report.json"), encoding="utf-8") as f:
+        volumes = json.load(f).get("volumes", {})
+    slide = volumes.get("landslide", {})
+    q.append(vt.within("landslide volume (mesh)", slide.get("mesh"), 270e6, 300e6, "m3",
+                       "270-300e6 (Table 1)", f"raster {slide.get('raster', float('nan')):.4g} m3"))
+    for part, v in sorted(volumes.items()):
+        q.append(vt.at_most(f"{part} volume, mesh vs raster", abs(v["relative_difference_percent"]), 1.0, "%",
+                            "raster-integrated (issue 5)"))
+
+    # Slide dynamics (Sec. 4.4) from the snapshots.
+    peak_speed = peak_time = duration = None
+    if snaps:
+        p90 = np.array([s["rock_p90"] for s in snaps])
+        ts = np.array([s["time"] for s in snaps])
+        if np.isfinite(p90).any():
+            k = int(np.nanargmax(p90))
+            peak_speed, peak_time = float(p90[k]), float(ts[k])
+            later = np.nonzero(p90[k:] < STOPPED_SPEED)[0]
+            duration = float(ts[k + later[0]]) if len(later) else None
+    q.append(vt.within("slide peak speed (90th percentile of rock nodes)", peak_speed, 15, 30, "m/s",
+                       "15-30 (Table 1); front ~15, top 25-30 (Sec. 4.4)"))
+    q.append(vt.within("time of slide peak speed", peak_time, 15, 25, "s", "15-25 (Sec. 4.4)"))
+    q.append(vt.within("slide duration (90 % of rock below 2 m/s)", duration, 30, 45, "s",
+                       "30-45 (Table 1, Muller 1964); 30-35 (paper)",
+                       "" if duration is not None else "the slide had not stopped by the end of the run"))
+
+    # Runup (Sec. 4.8) from the envelope map of post.
+    runup = north_flank_runup(os.path.join(run_dir, "out", "maps"), axis)
+    q.append(vt.within("max runup on the north flank", runup, 900, 950, "m a.s.l.",
+                       "910 (paper); 200-250 m above the lake (Table 1)"))
+
+    # Dam (Sec. 4.7).
+    overtop = first_time_above(t, monitors.get("gauge.dam_crown.eta", np.full_like(t, np.nan)), crest)
+    q.append(vt.near("first overtopping of the crest (dam_crown gauge)", overtop, 12, 5, "s", "~12 (paper Fig. 20a)",
+                     "" if overtop is not None else "the water never rose above the crest at the gauge"))
+    qb = monitors.get("section.B.water_discharge")
+    peak_q = float(np.nanmax(qb)) if qb is not None and np.isfinite(qb).any() else None
+    q.append(vt.within("peak discharge over the dam (section B)", peak_q, 5e4, 2e5, "m3/s",
+                       "~1e5 (Table 1, Viparelli & Merla 1968)", "accepted within a factor 2"))
+    volume_over = float(np.trapz(np.clip(np.nan_to_num(qb), 0, None), t)) if qb is not None else None
+    q.append(vt.within("overtopped volume (integral of Q+ at B)", volume_over, 25e6, 50e6, "m3",
+                       "~25e6 (Table 1, Selli & Trevisan 1964)"))
+
+    # Upstream wave (Sec. 4.6).
+    for s in "FGH":
+        levels = monitors.get(f"section.{s}.water_max_level")
+        rise = float(np.nanmax(levels) - level) if levels is not None and np.isfinite(levels).any() else None
+        q.append(vt.at_least(f"wave at section {s} (highest water above {level:g} m)", rise, 40, "m",
+                             "> 40 (Sec. 4.6, Fig. 19)"))
+
+    # Volume conservation (issue 7): every step when the monitors carry volumes.
+    for material in (water, rock):
+        column = next((c for c in monitors if c.startswith("volume") and c.endswith(material)), None)
+        if column is not None:
+            drift, source = volume_drift(t, monitors[column]), f"monitor column {column}, every step"
+        else:
+            drift = volume_drift(None, [s["volume_" + ("rock" if material == rock else "water")] for s in snaps])
+            source = f"element volumes of {len(snaps)} snapshots"
+        q.append(vt.at_most(f"volume change of {material} over the run (max)", drift, 2.0, "%",
+                            "conserved (issue 7)", source))
+
+    plots = plot(os.path.join(run_dir, "out", "validation"), monitors, snaps, level, crest)
+    resources = vt.stage_resources(os.path.join(run_dir, "logs"))
+    vt.write_validation(
+        out_json, "vajont", os.path.basename(os.path.normpath(run_dir)), q,
+        reference=PAPER, mesh_size_m=case["mesh"]["size"], end_time_s=float(t[-1]) if len(t) else None,
+        steps=int(len(t) - 1), resources=resources,
+        plots=[os.path.relpath(p, os.path.dirname(os.path.abspath(out_json)) + "/..") for p in plots])
+
+
+if __name__ == "__main__":
+    main()

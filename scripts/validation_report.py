@@ -1,0 +1,178 @@
+#!/usr/bin/python3
+"""`make validate`: run every case's `validate` target and write docs/validation.md.
+
+    validation_report.py [--slidewave EXE] [--res RES] [--case NAME ...] [--no-run]
+
+A case takes part when its Makefile has a `validate` target (cases/README.md is the
+contract): this script runs `make -C cases/NAME validate SLIDEWAVE=EXE [RES=RES]` (its
+default resolution: the CI or medium one), then reads cases/NAME/out/validation.json and
+writes one table per case (quantity, ours, reference, error, tolerance, pass/fail) with the
+case's plots, copied to docs/validation/. A case whose make fails is reported with the tail of
+its log (build/validation/NAME.log) instead of a table: a stale validation.json from an earlier
+run is never shown as current. --no-run only aggregates the JSON files already there.
+
+docs/validation.md is generated: never edit it by hand; re-run `make validate`.
+Exit status 1 when a case did not complete or a quantity failed, after writing the report.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+CASES = os.path.join(ROOT, "cases")
+DOCS = os.path.join(ROOT, "docs")
+LOGS = os.path.join(ROOT, "build", "validation")
+
+
+def cases_with_validate():
+    found = []
+    for name in sorted(os.listdir(CASES)):
+        folder = os.path.join(CASES, name)
+        if not os.path.isfile(os.path.join(folder, "Makefile")):
+            continue
+        probe = subprocess.run(["make", "-s", "-C", folder, "-n", "validate"], capture_output=True, text=True)
+        if probe.returncode == 0:
+            found.append(name)
+    return found
+
+
+def run_case(name, slidewave, res):
+    os.makedirs(LOGS, exist_ok=True)
+    command = ["make", "--no-print-directory", "-C", os.path.join(CASES, name), "validate"]
+    if slidewave:
+        command.append(f"SLIDEWAVE={slidewave}")
+    if res:
+        command.append(f"RES={res}")
+    log_path = os.path.join(LOGS, name + ".log")
+    started = time.time()
+    print(f"validate: {name}: {' '.join(command[3:])} (log: {os.path.relpath(log_path, ROOT)})", flush=True)
+    with open(log_path, "w", encoding="utf-8") as log:
+        status = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT).returncode
+    return status, time.time() - started, log_path, started
+
+
+def fmt(value):
+    if value is None:
+        return "--"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, (int, float)):
+        return f"{value:.4g}"
+    return str(value).replace("|", "\\|")
+
+
+def copy_plots(name, document):
+    links = []
+    out_dir = os.path.join(DOCS, "validation")
+    for rel in document.get("plots", []):
+        source = os.path.join(CASES, name, rel)
+        if not os.path.isfile(source):
+            continue
+        os.makedirs(out_dir, exist_ok=True)
+        target = f"{name}-{document.get('resolution', '')}-{os.path.basename(rel)}"
+        shutil.copyfile(source, os.path.join(out_dir, target))
+        links.append(f"validation/{target}")
+    return links
+
+
+def case_section(name, outcome):
+    lines = [f"## {name}", ""]
+    document = outcome.get("document")
+    if document is None:
+        lines += [f"**Did not complete** (`make -C cases/{name} validate` exit {outcome['status']}). "
+                  f"Last lines of `{os.path.relpath(outcome['log'], ROOT)}`:", "", "```"]
+        lines += outcome["tail"] + ["```", ""]
+        return lines
+    resources = document.get("resources", {})
+    facts = [f"resolution `{document.get('resolution')}`"]
+    if document.get("mesh_size_m") is not None:
+        facts.append(f"mesh size {fmt(document['mesh_size_m'])} m")
+    if document.get("end_time_s") is not None:
+        facts.append(f"simulated {fmt(document['end_time_s'])} s in {document.get('steps', '?')} steps")
+    for stage in ("prep", "run", "post"):
+        r = resources.get(stage)
+        if r and r.get("wall_seconds") is not None:
+            facts.append(f"{stage} {r['wall_seconds']:.0f} s wall, {r['peak_memory_mb']:.0f} MB peak")
+    lines += ["; ".join(facts) + f". Reference: {document.get('reference', '')}.", ""]
+    lines += ["| quantity | ours | reference | error | tolerance | unit | pass |", "|---|---|---|---|---|---|---|"]
+    for q in document["quantities"]:
+        verdict = "pass" if q["pass"] else "**FAIL**"
+        note = f" ({q['note']})" if q.get("note") else ""
+        lines.append(f"| {fmt(q['quantity'])}{fmt(note) if note else ''} | {fmt(q['ours'])} | {fmt(q['reference'])} | "
+                     f"{fmt(q['error'])} | {fmt(q['tolerance'])} | {fmt(q['unit'])} | {verdict} |")
+    lines.append("")
+    for link in copy_plots(name, document):
+        lines += [f"![{name}: {os.path.basename(link)}]({link})", ""]
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--slidewave", help="the slidewave executable passed to the case Makefiles")
+    parser.add_argument("--res", help="resolution passed as RES= (default: each case's own)")
+    parser.add_argument("--case", action="append", help="only these cases (repeatable)")
+    parser.add_argument("--no-run", action="store_true", help="aggregate existing out/validation.json only")
+    args = parser.parse_args()
+
+    names = args.case or cases_with_validate()
+    outcomes = {}
+    for name in names:
+        json_path = os.path.join(CASES, name, "out", "validation.json")
+        outcome = {"status": 0, "log": os.path.join(LOGS, name + ".log"), "tail": []}
+        started = 0.0
+        if not args.no_run:
+            outcome["status"], _, outcome["log"], started = run_case(name, args.slidewave, args.res)
+        fresh = os.path.isfile(json_path) and os.path.getmtime(json_path) >= started - 1.0
+        if outcome["status"] == 0 and fresh:
+            with open(json_path, encoding="utf-8") as f:
+                outcome["document"] = json.load(f)
+        else:
+            if outcome["status"] == 0:
+                outcome["status"] = "no fresh out/validation.json"
+            if os.path.isfile(outcome["log"]):
+                with open(outcome["log"], encoding="utf-8", errors="replace") as f:
+                    # Paths relative to the repository: the report is committed (no machine paths).
+                    outcome["tail"] = [line.rstrip("\n").replace(ROOT + "/", "").replace(ROOT, ".")
+                                       for line in f.readlines()[-15:]]
+        outcomes[name] = outcome
+
+    lines = ["# Validation", "",
+             "<!-- GENERATED by scripts/validation_report.py (`make validate`): do not edit by hand. -->", "",
+             "Every case of `cases/` with a `validate` target, run at its CI or medium resolution by "
+             "`make validate` (contract: `cases/README.md`). Each number below is computed by the "
+             "case's own script from its `run/` and `out/` files; the references and tolerances are "
+             "stated in the case's README.", "",
+             "| case | resolution | quantities passing | run wall time | run peak memory |", "|---|---|---|---|---|"]
+    all_good = True
+    for name, outcome in outcomes.items():
+        document = outcome.get("document")
+        if document is None:
+            all_good = False
+            lines.append(f"| {name} | -- | did not complete | -- | -- |")
+            continue
+        passed = sum(1 for q in document["quantities"] if q["pass"])
+        all_good &= passed == len(document["quantities"])
+        run = document.get("resources", {}).get("run", {})
+        wall = f"{run['wall_seconds']:.0f} s" if run.get("wall_seconds") is not None else "--"
+        memory = f"{run['peak_memory_mb']:.0f} MB" if run.get("peak_memory_mb") is not None else "--"
+        lines.append(f"| {name} | {document.get('resolution')} | {passed} / {len(document['quantities'])} | "
+                     f"{wall} | {memory} |")
+    lines.append("")
+    for name, outcome in outcomes.items():
+        lines += case_section(name, outcome)
+
+    os.makedirs(DOCS, exist_ok=True)
+    target = os.path.join(DOCS, "validation.md")
+    with open(target + ".partial", "w", encoding="utf-8") as f:
+        f.write("\n".join(lines).rstrip("\n") + "\n")
+    os.replace(target + ".partial", target)
+    print(f"validate: wrote {os.path.relpath(target, ROOT)}" + ("" if all_good else " (some cases or quantities fail)"))
+    return 0 if all_good else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

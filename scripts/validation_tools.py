@@ -1,0 +1,101 @@
+"""Small helpers for the validation scripts of cases/<case>/ (the contract: cases/README.md).
+
+A case's script measures its quantities from run/ and out/ files and writes
+out/validation.json with `write_validation`. Each quantity is compared against the reference
+by one of three rules, so that `error` and `pass` mean the same thing in every case:
+
+  within(lo, hi)     an accepted range (observations spread, e.g. 15-30 m/s): error is the
+                     distance outside the range (0 inside), in the quantity's unit;
+  near(ref, tol)     a value with an absolute tolerance: error = ours - ref;
+  at_least(lo)       a lower bound (e.g. "above +40 m"): error = min(ours - lo, 0).
+
+A quantity that could not be measured (the run never overtopped, the column is missing) has
+ours = None, pass = false and a note saying why: a missing number never passes.
+
+Run time and memory come from /usr/bin/time -v logs the case Makefiles write (stage_resources).
+Uses only the Python standard library, so every case script can import it.
+"""
+import json
+import math
+import os
+import re
+
+
+def _finite(value):
+    return value is not None and isinstance(value, (int, float)) and math.isfinite(value)
+
+
+def _entry(quantity, ours, unit, reference, tolerance, error, passed, note):
+    return {"quantity": quantity, "ours": ours if _finite(ours) else None, "reference": reference,
+            "error": error if _finite(error) else None, "tolerance": tolerance, "unit": unit,
+            "pass": bool(passed) and _finite(ours), "note": note}
+
+
+def within(quantity, ours, lo, hi, unit, reference, note=""):
+    if not _finite(ours):
+        return _entry(quantity, None, unit, reference, f"within [{lo:g}, {hi:g}]", None, False, note)
+    error = 0.0 if lo <= ours <= hi else (ours - hi if ours > hi else ours - lo)
+    return _entry(quantity, ours, unit, reference, f"within [{lo:g}, {hi:g}]", error, error == 0.0, note)
+
+
+def near(quantity, ours, ref, tol, unit, reference, note=""):
+    if not _finite(ours):
+        return _entry(quantity, None, unit, reference, f"|ours - {ref:g}| <= {tol:g}", None, False, note)
+    error = ours - ref
+    return _entry(quantity, ours, unit, reference, f"|ours - {ref:g}| <= {tol:g}", error, abs(error) <= tol, note)
+
+
+def at_least(quantity, ours, lo, unit, reference, note=""):
+    if not _finite(ours):
+        return _entry(quantity, None, unit, reference, f">= {lo:g}", None, False, note)
+    error = min(ours - lo, 0.0)
+    return _entry(quantity, ours, unit, reference, f">= {lo:g}", error, ours >= lo, note)
+
+
+def at_most(quantity, ours, hi, unit, reference, note=""):
+    if not _finite(ours):
+        return _entry(quantity, None, unit, reference, f"<= {hi:g}", None, False, note)
+    error = max(ours - hi, 0.0)
+    return _entry(quantity, ours, unit, reference, f"<= {hi:g}", error, ours <= hi, note)
+
+
+_WALL = re.compile(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (.*)")
+_RSS = re.compile(r"Maximum resident set size \(kbytes\): (\d+)")
+
+
+def _seconds(clock):
+    parts = [float(p) for p in clock.strip().split(":")]
+    seconds = 0.0
+    for p in parts:
+        seconds = seconds * 60.0 + p
+    return seconds
+
+
+def stage_resources(log_dir, stages=("prep", "run", "post")):
+    """Wall time (s) and peak memory (MB) of each stage from its `/usr/bin/time -v` log."""
+    resources = {}
+    for stage in stages:
+        path = os.path.join(log_dir, stage + ".time")
+        if not os.path.exists(path):
+            continue
+        with open(path, encoding="utf-8", errors="replace") as f:
+            text = f.read()
+        wall, rss = _WALL.search(text), _RSS.search(text)
+        resources[stage] = {"wall_seconds": _seconds(wall.group(1)) if wall else None,
+                            "peak_memory_mb": int(rss.group(1)) / 1024.0 if rss else None}
+    return resources
+
+
+def write_validation(path, case, resolution, quantities, **extra):
+    """out/validation.json: {case, resolution, quantities: [...], ...extra}, written atomically."""
+    document = {"case": case, "resolution": resolution, "quantities": quantities}
+    document.update(extra)
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = path + ".partial"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(document, f, indent=2, sort_keys=False, allow_nan=False)
+        f.write("\n")
+    os.replace(tmp, path)
+    failed = [q["quantity"] for q in quantities if not q["pass"]]
+    print(f"{case} ({resolution}): {len(quantities) - len(failed)}/{len(quantities)} quantities pass"
+          + (f"; failing: {', '.join(failed)}" if failed else ""))

@@ -99,3 +99,27 @@ def write_validation(path, case, resolution, quantities, **extra):
     failed = [q["quantity"] for q in quantities if not q["pass"]]
     print(f"{case} ({resolution}): {len(quantities) - len(failed)}/{len(quantities)} quantities pass"
           + (f"; failing: {', '.join(failed)}" if failed else ""))
+
+
+def format_table(document):
+    """The quantities of a validation.json as a plain-text table (for terminals and logs)."""
+    rows = [("quantity", "ours", "reference", "tolerance", "unit", "pass")]
+    for q in document["quantities"]:
+        ours = "--" if q["ours"] is None else f"{q['ours']:.4g}"
+        rows.append((q["quantity"], ours, str(q["reference"]), q["tolerance"], q["unit"],
+                     "pass" if q["pass"] else "FAIL"))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    passed = sum(1 for q in document["quantities"] if q["pass"])
+    lines.append(f"{document['case']} ({document['resolution']}): {passed}/{len(document['quantities'])} pass")
+    for stage, r in document.get("resources", {}).items():
+        if r.get("wall_seconds") is not None:
+            lines.append(f"  {stage}: {r['wall_seconds']:.1f} s wall, {r['peak_memory_mb']:.0f} MB peak memory")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    import sys
+    with open(sys.argv[1], encoding="utf-8") as f:
+        print(format_table(json.load(f)))

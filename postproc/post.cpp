@@ -13,6 +13,7 @@
 #include "postproc/run_setup.hpp"
 #include "postproc/runup_line.hpp"
 #include "postproc/series.hpp"
+#include "postproc/snapshot_sections.hpp"
 #include "solver/monitors/envelope_file.hpp"
 #include "solver/monitors/monitor_table.hpp"
 
@@ -69,11 +70,29 @@ std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOpti
     targets.push_back(paths.out / "runup_line.geojson");
     targets.push_back(paths.out / "maxima.nc");
   }
-  formats::check_writable(targets, overwrite);
-
-  // Time series.
+  // Sections of the case the run did not monitor (added after it): from the snapshots.
   const auto table = solver::monitors::MonitorTable::read(paths.monitors);
   const Series series = group_series(table);
+  std::vector<solver::monitors::SectionSpec> late_sections;
+  for (const auto& s : resolved) {
+    bool monitored = false;
+    for (const Station* station : series.of_kind("section")) monitored = monitored || station->name == s.name;
+    if (monitored) continue;
+    solver::monitors::SectionSpec spec{s.name, {}, config.mesh.size};
+    for (const auto& p : s.line)
+      spec.polyline.push_back({p[0] - (georef ? georef->origin[0] : 0.0), p[1] - (georef ? georef->origin[1] : 0.0)});
+    late_sections.push_back(std::move(spec));
+  }
+  const auto snapshots = list_snapshots(paths.monitors.parent_path());
+  const bool late = !late_sections.empty() && !snapshots.empty();
+  if (!late_sections.empty() && snapshots.empty())
+    spdlog::warn("post: {} section(s) not in run/monitors.h5 and no run/snapshots/ to compute them from",
+                 late_sections.size());
+  if (late) {
+    targets.push_back(paths.out / "snapshot_sections.nc");
+    targets.push_back(paths.out / "snapshot_sections.csv");
+  }
+  formats::check_writable(targets, overwrite);
   std::vector<SectionGeometry> sections;
   for (const auto& s : resolved) sections.push_back({s.name, s.line});
   std::vector<ProbeLocation> probes;
@@ -90,6 +109,17 @@ std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOpti
   written.push_back(paths.out / "sections.csv");
   formats::atomic_write_text(paths.out / "probes.csv", series_csv(series, {"probe", "gauge"}), overwrite);
   written.push_back(paths.out / "probes.csv");
+
+  if (late) {
+    spdlog::info("post: {} section(s) added after the run: sampling {} snapshots", late_sections.size(), snapshots.size());
+    const Series late_series = sections_from_snapshots(snapshots, late_sections, [&](const std::string& name) {
+      return material_roles(config, {name}).front();
+    });
+    write(paths.out / "snapshot_sections.nc",
+          [&](const fs::path& tmp) { write_sections_nc(tmp, late_series, sections, crs); });
+    formats::atomic_write_text(paths.out / "snapshot_sections.csv", series_csv(late_series, {"section"}), overwrite);
+    written.push_back(paths.out / "snapshot_sections.csv");
+  }
 
   // Maps (3D terrain cases).
   if (maps) {

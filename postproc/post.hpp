@@ -4,6 +4,8 @@
 //   out/maxima.nc           the maps as one CF grid
 //   out/sections.nc, out/probes.nc (CF-1.8 timeSeries) and out/sections.csv, out/probes.csv
 //   out/plots/*.png         hydrographs, gauge and probe series, maps on a hillshade
+//   out/snapshot_sections.nc/.csv  sections of the case that the run did not monitor,
+//                           computed from run/snapshots/ (at the snapshot times)
 // Every file is written to a temporary name and renamed when complete.
 #pragma once
 

@@ -18,6 +18,7 @@
 #include "postproc/run_setup.hpp"
 #include "solver/monitors/envelope_file.hpp"
 #include "solver/monitors/run_monitors.hpp"
+#include "solver/output/snapshot.hpp"
 #include "../monitors/synthetic_mesh.hpp"
 
 namespace slidewave::postproc::testing {
@@ -108,8 +109,9 @@ inline SyntheticCase make_case(const std::string& tag) {
   return c;
 }
 
-// Runs the monitors on the moving blocks and writes run/monitors.h5 and run/envelopes.h5.
-inline void run_synthetic(SyntheticCase& c) {
+// Runs the monitors on the moving blocks and writes run/monitors.h5 and run/envelopes.h5,
+// and (snapshot_every > 0) a fields snapshot every that many steps in run/snapshots/.
+inline void run_synthetic(SyntheticCase& c, int snapshot_every = 0) {
   namespace mon = solver::monitors;
   const auto spec = make_monitor_spec(c.config, {"water", "slide"}, c.georef, 3);
   mon::RunMonitors<3> monitors(spec);
@@ -120,6 +122,8 @@ inline void run_synthetic(SyntheticCase& c) {
   auto mesh = solver::monitors::testing::box_mesh<3>({-60, -50, 90}, {-20, 50, 100}, {8, 10, 2}, 0);
   solver::monitors::testing::append(mesh, solver::monitors::testing::box_mesh<3>({-60, 60, 90}, {-20, 100, 94}, {4, 4, 2}, 1));
   const int steps = static_cast<int>(kDuration / kDt + 0.5);
+  fs::create_directories(c.dir / "run" / "snapshots");
+  mesh.material_names = {"water", "slide"};
   for (int s = 0; s <= steps; ++s) {
     const double t = s * kDt;
     for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
@@ -133,6 +137,8 @@ inline void run_synthetic(SyntheticCase& c) {
     }
     std::vector<double> row{t};
     const auto values = monitors.sample(mesh, t);
+    if (snapshot_every > 0 && s % snapshot_every == 0)
+      solver::output::write_snapshot<3>(c.dir / "run" / solver::output::snapshot_name(s), mesh, t, s);
     row.insert(row.end(), values.begin(), values.end());
     c.table.append_row(row);
   }

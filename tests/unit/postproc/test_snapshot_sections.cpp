@@ -1,0 +1,44 @@
+// A section added to the case after the run: post computes its hydrograph from the
+// snapshots, with the same cut as the run monitors -- on the same states, the same values.
+#include <gtest/gtest.h>
+#include <netcdf.h>
+
+#include "postproc/post.hpp"
+#include "synthetic_case.hpp"
+
+namespace slidewave::postproc {
+namespace {
+
+TEST(SnapshotSections, LateSectionEqualsTheMonitoredOneAtSnapshotTimes) {
+  auto c = testing::make_case("snapshots");
+  testing::run_synthetic(c, 20);  // a snapshot every 2 s
+  // "late" is the monitored section "dam" again, under a name the run never saw.
+  auto late = c.config.sections.front();
+  late.name = "late";
+  c.config.sections.push_back(late);
+  const auto written = run_post(c.config, {false, false});
+  ASSERT_TRUE(std::filesystem::exists(c.dir / "out" / "snapshot_sections.nc"));
+  int nc = -1, var = -1, time_var = -1;
+  ASSERT_EQ(nc_open((c.dir / "out" / "snapshot_sections.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(nc, "water_discharge", &var), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(nc, "time", &time_var), NC_NOERR);
+  std::size_t nt = 0;
+  int time_dim = -1;
+  ASSERT_EQ(nc_inq_dimid(nc, "time", &time_dim), NC_NOERR);
+  ASSERT_EQ(nc_inq_dimlen(nc, time_dim, &nt), NC_NOERR);
+  ASSERT_EQ(nt, 11u);  // t = 0, 2, ..., 20 s
+  std::vector<double> q(nt), t(nt);
+  ASSERT_EQ(nc_get_var_double(nc, var, q.data()), NC_NOERR);
+  ASSERT_EQ(nc_get_var_double(nc, time_var, t.data()), NC_NOERR);
+  nc_close(nc);
+  const auto& monitored = c.table.values("section.dam.water_discharge");
+  for (std::size_t k = 0; k < nt; ++k) {
+    EXPECT_NEAR(t[k], 2.0 * k, 1e-9);
+    EXPECT_NEAR(q[k], monitored[20 * k], 1e-9 * (1 + std::abs(monitored[20 * k]))) << "t = " << t[k];
+  }
+  EXPECT_GT(*std::max_element(q.begin(), q.end()), 1000.0);  // 2 m/s x 10 m x 100 m = 2000 m3/s while crossing
+  std::filesystem::remove_all(c.dir);
+}
+
+}  // namespace
+}  // namespace slidewave::postproc

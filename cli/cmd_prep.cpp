@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "formats/atomic_file.hpp"
+#include "postproc/run_setup.hpp"
 #include "preproc/prep.hpp"
 
 namespace slidewave::cli {
@@ -19,7 +20,10 @@ int cmd_prep(const formats::CaseConfig& config, const GlobalOptions& options) {
 }
 
 std::vector<formats::Diagnostic> check_inputs(const formats::CaseConfig& config) {
-  return preproc::check_prep_inputs(config);
+  auto problems = preproc::check_prep_inputs(config);
+  // Probes and sections against the DEM (outside the domain, below the terrain, other CRS).
+  for (auto& p : postproc::check_monitor_inputs(config, std::nullopt)) problems.push_back(std::move(p));
+  return problems;
 }
 
 }  // namespace slidewave::cli

@@ -144,6 +144,8 @@ mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std:
     for (const auto& p : s.line) section.polyline.push_back({p[0] - ox, p[1] - oy});
     spec.sections.push_back(std::move(section));
   }
+  // The run refuses bad monitor input before its first step, whoever calls this.
+  for (auto& p : check_monitor_inputs(config, georef)) problems.push_back(std::move(p));
   if (!problems.empty()) throw formats::InputError(problems);
   if (dimension == 3 && georef && config.terrain) spec.grid = make_output_grid(config, *georef);
   return spec;
@@ -159,9 +161,8 @@ std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, 
   std::optional<RasterSampler> dem;
   try {
     dem.emplace(config.terrain->dem);
-  } catch (const formats::InputError& e) {
-    problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
-    return problems;
+  } catch (const formats::InputError&) {
+    return problems;  // an unreadable DEM is reported by prep's checks (check_prep_inputs), once
   }
   const std::string crs = georef && !georef->crs_wkt.empty() ? georef->crs_wkt : dem->crs_wkt();
   const auto sections = resolve_sections(config, crs, problems);

@@ -34,7 +34,8 @@ std::vector<solver::monitors::MaterialRole> material_roles(const formats::CaseCo
                                                            const std::vector<std::string>& material_names);
 
 // Everything the solver monitors need, in local coordinates. `georef` is absent for lab
-// cases (their coordinates are already local) and then there are no maps.
+// cases (their coordinates are already local) and then there are no maps. Throws
+// formats::InputError with every problem of check_monitor_inputs (exit 3 before the run).
 solver::monitors::MonitorSpec make_monitor_spec(const formats::CaseConfig& config,
                                                 const std::vector<std::string>& material_names,
                                                 const std::optional<formats::Georef>& georef, int dimension);

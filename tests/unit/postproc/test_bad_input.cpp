@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <ogrsf_frmts.h>
 
+#include <spdlog/spdlog.h>
+
 #include <fstream>
 
 #include "cli/app.hpp"
@@ -152,6 +154,18 @@ line = [[385500, 3800600], [386400, 3800600]]
   EXPECT_EQ(log.find("dam"), std::string::npos) << "the good section is not blamed: " << log;
   EXPECT_FALSE(std::filesystem::exists(c.dir / "out" / "sections.nc"));
   EXPECT_FALSE(std::filesystem::exists(c.dir / "out" / "maps"));
+  // `slidewave validate` reports it too, and so does the run's set-up (make_monitor_spec).
+  std::vector<std::string> validate_args{"slidewave", "validate", case_file};
+  std::vector<char*> validate_argv;
+  for (auto& a : validate_args) validate_argv.push_back(a.data());
+  spdlog::drop_all();  // run_command_line registers its logger each time
+  ::testing::internal::CaptureStderr();
+  const int validate_status = cli::run_command_line(static_cast<int>(validate_argv.size()), validate_argv.data());
+  const std::string validate_log = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(validate_status, 3) << validate_log;
+  EXPECT_NE(validate_log.find("sections.far.line[1]"), std::string::npos) << validate_log;
+  c.config.sections.push_back({"far", {{kOriginX, kOriginY}, {386400, kOriginY}}, std::nullopt, ""});
+  EXPECT_THROW(make_monitor_spec(c.config, {"water", "slide"}, c.georef, 3), formats::InputError);
   std::filesystem::remove_all(c.dir);
 }
 

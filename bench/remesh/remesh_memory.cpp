@@ -1,8 +1,9 @@
 // Peak memory of one 3D remesh per node (issue 3: at most 10 kB per node). Run one size
 // per process, since the peak resident size (getrusage ru_maxrss) only grows:
 //   remesh_memory 200000
-// prints nodes, elements, the resident size before the remesh (the node arrays), the peak
-// after it, and the peak per node in bytes.
+// prints nodes, elements, the resident size before remeshing (the node arrays), the peak
+// after two remeshes (the second as in every later step, with the previous mesh held),
+// and the peak per node in bytes.
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
   const std::size_t n = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 200'000;
   auto mesh = slidewave::bench::water_block(n);
   const double before = peak_bytes();
+  slidewave::solver::remesh(mesh, slidewave::solver::RemeshSettings{});
+  // The second remesh is the one of every later step: the previous mesh is still held
+  // (node management reads it) while the new triangulation is built.
   const auto stats = slidewave::solver::remesh(mesh, slidewave::solver::RemeshSettings{});
   const double after = peak_bytes();
   std::printf("nodes %zu elements %zu rss_before_MB %.1f peak_MB %.1f peak_per_node_B %.0f remesh_only_per_node_B %.0f\n",

@@ -321,9 +321,11 @@ std::vector<std::int32_t> compact_nodes(Nodes<Dim>& nodes, const std::vector<cha
   return new_index;
 }
 
-template <int Dim>
-void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, std::int32_t material) {
-  constexpr double w = 1.0 / (Dim + 1);
+// A new fluid node at the mean of nodes `ids` (an edge's midpoint), with the P1 interpolation
+// of every field there: the mean of the values at those nodes.
+template <int Dim, std::size_t N>
+void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::array<std::int32_t, N>& ids, std::int32_t material) {
+  constexpr double w = 1.0 / N;
   Vec<Dim> x{}, v{}, v_old{}, x_old{}, a{};
   double p = 0.0, p_old = 0.0, h = 0.0, p_rate = 0.0;
   const bool history = !nodes.a.empty();
@@ -404,23 +406,46 @@ bool manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>& nodes, const Remesh
         ++removed;
       }
 
-  Nodes<Dim> added;
-  const double ratio = std::pow(settings.insertion_size_ratio, Dim);
+  // Elements grown too large, or stretched (longest edge above insertion_edge_ratio
+  // sqrt(Dim) h, ahead of the alpha test which would drop them), get a node at the
+  // midpoint of their longest edge that is not a wall edge. A midpoint lies on its edge:
+  // on a boundary edge it stays on the boundary, elsewhere it is inside the domain, so
+  // the domain does not change; shared edges are split once.
+  struct Split {
+    std::array<std::int32_t, 2> edge;
+    std::int32_t material;
+  };
+  std::vector<Split> splits;
+  const double size_ratio = std::pow(settings.insertion_size_ratio, Dim);
+  const double edge_ratio = settings.insertion_edge_ratio * std::sqrt(static_cast<double>(Dim));
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const auto& ids = elements[e];
-    // Not next to the boundary: a node inserted near a boundary face makes, with that face,
-    // a flat simplex that the alpha test then drops, and the volume with it (measured: 12%
-    // of a 4-element cube lost when boundary elements were refined).
-    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) {
-          const auto k = static_cast<std::size_t>(i);
-          return !keep[k] || on_boundary[k] || nodes.free_surface[k];
-        }))
-      continue;
-    const double measure = std::abs(simplex_measure<Dim>(positions(nodes, ids)));
-    if (measure <= ratio * regular_simplex_measure<Dim>(mean_h(nodes, ids))) continue;
-    const std::int32_t material = e < mesh.elements.material.size() ? mesh.elements.material[e] : element_material(nodes, ids);
-    push_interpolated(added, nodes, ids, material >= 0 ? material : element_material(nodes, ids));
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return !keep[static_cast<std::size_t>(i)]; })) continue;
+    const double h = mean_h(nodes, ids);
+    std::array<std::int32_t, 2> longest{-1, -1};
+    double longest_length = 0.0;
+    for (int a = 0; a <= Dim; ++a)
+      for (int b = a + 1; b <= Dim; ++b) {
+        const auto ia = ids[static_cast<std::size_t>(a)], ib = ids[static_cast<std::size_t>(b)];
+        if (is_rigid(nodes.kind[static_cast<std::size_t>(ia)]) && is_rigid(nodes.kind[static_cast<std::size_t>(ib)])) continue;
+        const double l = distance(nodes.x[static_cast<std::size_t>(ia)], nodes.x[static_cast<std::size_t>(ib)]);
+        if (l > longest_length) {
+          longest_length = l;
+          longest = {std::min(ia, ib), std::max(ia, ib)};
+        }
+      }
+    if (longest[0] < 0) continue;
+    const bool stretched = longest_length > edge_ratio * h;
+    const bool large = std::abs(simplex_measure<Dim>(positions(nodes, ids))) > size_ratio * regular_simplex_measure<Dim>(h);
+    if (!stretched && !large) continue;
+    const std::int32_t material = e < mesh.elements.material.size() ? mesh.elements.material[e] : no_index;
+    splits.push_back({longest, material >= 0 ? material : element_material(nodes, ids)});
   }
+  // Each edge once, in edge order (deterministic), with the material of its first element.
+  std::stable_sort(splits.begin(), splits.end(), [](const Split& a, const Split& b) { return a.edge < b.edge; });
+  Nodes<Dim> added;
+  for (std::size_t k = 0; k < splits.size(); ++k)
+    if (k == 0 || splits[k].edge != splits[k - 1].edge) push_interpolated(added, nodes, splits[k].edge, splits[k].material);
   stats.nodes_removed = removed;
   stats.nodes_inserted = added.size();
   if (removed == 0 && added.size() == 0) return false;

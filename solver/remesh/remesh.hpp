@@ -21,12 +21,14 @@
 //     kept; the node with the higher index of a close pair goes (deterministic), rigid
 //     nodes never; exact duplicates (Delaunay keeps only one of coincident points) are
 //     always removed;
-//   - a node is inserted at the centroid of an interior element (no node on the boundary)
-//     whose measure (area, volume)
-//     exceeds insertion_size_ratio^Dim times that of a regular simplex of edge h. The
-//     centroid lies inside the element, so the domain does not change, and the P1
-//     interpolation there is the mean of the vertex values (velocity, pressure, h, the
-//     scheme's history); the new node takes the element's material.
+//   - a node is inserted at the midpoint of the longest edge (not a wall edge) of an
+//     element that grew too large (measure above insertion_size_ratio^Dim times that of a
+//     regular simplex of edge h) or too stretched (longest edge above
+//     insertion_edge_ratio * sqrt(Dim) * h, before the alpha test would drop it). The
+//     midpoint lies on its edge, so the domain does not change (on a boundary edge it
+//     stays on the boundary); the P1 interpolation there is the mean of the two end
+//     values (velocity, pressure, h, the scheme's history); the new node takes the
+//     element's material. An edge shared by several such elements is split once.
 // The first remesh of a run (no elements yet) only builds the mesh.
 // Node removal and insertion renumber the nodes: every Nodes array is compacted (survivors in
 // their previous order, then the inserted nodes), so callers index only by the new numbers.
@@ -53,8 +55,9 @@ namespace slidewave::solver {
 struct RemeshSettings {
   double alpha = 1.3;                 // alpha-shape parameter (case: solver.alpha)
   bool manage_nodes = true;           // node removal and insertion for mesh quality
-  double removal_distance = 0.3;      // fraction of h below which an interior fluid node goes
+  double removal_distance = 0.5;      // fraction of h below which an interior fluid node goes
   double insertion_size_ratio = 1.5;  // element size / h above which a node is inserted
+  double insertion_edge_ratio = 1.15; // longest edge / (sqrt(Dim) h) above which a node is inserted
 };
 
 struct RemeshStats {

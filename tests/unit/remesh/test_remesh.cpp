@@ -261,8 +261,9 @@ TEST(Remesh, NodesAreInsertedInLargeElementsWithInterpolatedValues) {
   const std::size_t before = mesh.nodes.size();
   EXPECT_EQ(solver::remesh(mesh, solver::RemeshSettings{}).nodes_inserted, 0u) << "the first remesh builds the mesh";
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
-  // One node in each triangle not touching the boundary: the inner 3 x 3 squares.
-  EXPECT_EQ(stats.nodes_inserted, 2u * 3u * 3u);
+  // One node per square, at the midpoint of its diagonal: the longest edge of both its
+  // triangles, split once.
+  EXPECT_EQ(stats.nodes_inserted, 5u * 5u);
   ASSERT_EQ(mesh.nodes.size(), before + stats.nodes_inserted);
   for (std::size_t i = before; i < mesh.nodes.size(); ++i) {
     const auto& x = mesh.nodes.x[i];
@@ -287,10 +288,46 @@ TEST(Remesh, InsertionIn3DKeepsTheVolumeAndGivesAValidMesh) {
   const double volume = std::pow(4 * spacing, 3);
   EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12);
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
-  EXPECT_GE(stats.nodes_inserted, 5u * 2u * 2u * 2u) << "at least 5 tetrahedra in each of the 8 inner cubes";
+  EXPECT_GE(stats.nodes_inserted, 4u * 4u * 4u) << "at least one split in each of the 64 cubes";
   EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12) << "centroid insertion keeps the domain";
   for (const auto& element : mesh.elements.nodes)
     for (const auto i : element) ASSERT_LT(static_cast<std::size_t>(i), mesh.nodes.size());
+}
+
+// The Taylor-Green cell flow v = (sin pi x cos pi y, -cos pi x sin pi y) in the unit box is
+// divergence-free and tangent to the box's sides: advected exactly, the nodes keep filling
+// the unit square, so the meshed area must stay 1. The flow stretches the node cloud (by
+// e^pi near the stagnation corners over t = 1): without node management the alpha test
+// tears the stretched mesh (measured: 21.5% of the area lost, 48 isolated nodes); with it,
+// the remesher keeps the domain within 1%.
+double taylor_green_area_after(double end_time, bool manage, std::size_t& isolated) {
+  const auto velocity = [](const Vec<2>& x) {
+    return Vec<2>{std::sin(M_PI * x[0]) * std::cos(M_PI * x[1]), -std::cos(M_PI * x[0]) * std::sin(M_PI * x[1])};
+  };
+  auto mesh = empty_mesh<2>();
+  add_lattice<2>(mesh, {0, 0}, {20, 20}, 0.05, 0.05);
+  solver::RemeshSettings settings;
+  settings.manage_nodes = manage;
+  solver::remesh(mesh, settings);
+  const double dt = 0.01;
+  for (int step = 0; step < static_cast<int>(std::lround(end_time / dt)); ++step) {
+    for (auto& x : mesh.nodes.x) {  // RK4: the advection error stays far below the test's 1%
+      const auto k1 = velocity(x);
+      const auto k2 = velocity(solver::add(x, solver::scale(k1, dt / 2)));
+      const auto k3 = velocity(solver::add(x, solver::scale(k2, dt / 2)));
+      const auto k4 = velocity(solver::add(x, solver::scale(k3, dt)));
+      x = solver::add(x, solver::scale(solver::add(solver::add(k1, solver::scale(k2, 2)), solver::add(solver::scale(k3, 2), k4)), dt / 6));
+    }
+    isolated = solver::remesh(mesh, settings).isolated_nodes;
+  }
+  return solver::total_measure(mesh);
+}
+
+TEST(Remesh, NodeManagementKeepsTheDomainOfAStretchingFlow) {
+  std::size_t isolated = 0;
+  EXPECT_NEAR(taylor_green_area_after(1.0, true, isolated), 1.0, 0.01);
+  EXPECT_EQ(isolated, 0u);
+  EXPECT_LT(taylor_green_area_after(1.0, false, isolated), 0.9) << "the test flow must be one that needs node management";
 }
 
 TEST(Remesh, CoincidentFluidNodesAreMerged) {

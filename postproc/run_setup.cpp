@@ -196,4 +196,45 @@ std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, 
   return problems;
 }
 
+template <int Dim>
+std::vector<Diagnostic> check_monitors_in_mesh(const formats::CaseConfig& config, const mon::MonitorSpec& spec,
+                                               const solver::ParticleMesh<Dim>& mesh) {
+  std::vector<Diagnostic> problems;
+  if (mesh.nodes.size() == 0) return problems;
+  solver::Vec<Dim> lo = mesh.nodes.x.front(), hi = lo;
+  for (const auto& x : mesh.nodes.x)
+    for (int k = 0; k < Dim; ++k) {
+      lo[k] = std::min(lo[k], x[k]);
+      hi[k] = std::max(hi[k], x[k]);
+    }
+  const std::string box = Dim == 2 ? fmt::format("x in [{:.3f}, {:.3f}], elevation in [{:.3f}, {:.3f}]", lo[0], hi[0], lo[1], hi[1])
+                                   : fmt::format("[{:.3f}, {:.3f}] x [{:.3f}, {:.3f}] x [{:.3f}, {:.3f}]", lo[0], hi[0],
+                                                 lo[1], hi[1], lo[Dim - 1], hi[Dim - 1]);
+  for (const auto& section : spec.sections) {
+    // 2D: the vertical at the first point's x; 3D: every vertex of the polyline in plan.
+    const std::size_t points = Dim == 2 ? 1 : section.polyline.size();
+    for (std::size_t p = 0; p < points; ++p) {
+      const auto& q = section.polyline[p];
+      const bool out = q[0] < lo[0] || q[0] > hi[0] || (Dim == 3 && (q[1] < lo[1] || q[1] > hi[1]));
+      if (out)
+        problems.push_back({config.case_file, 0, "sections." + section.name + ".line[" + std::to_string(p) + "]",
+                            fmt::format("point ({:.3f}, {:.3f}) is outside the mesh ({})", q[0], q[1], box)});
+    }
+  }
+  for (const auto& probe : spec.probes) {
+    bool out = false;
+    const int checked = probe.surface_gauge ? Dim - 1 : Dim;
+    for (int k = 0; k < checked; ++k) out = out || probe.position[k] < lo[k] || probe.position[k] > hi[k];
+    if (out)
+      problems.push_back({config.case_file, 0, "probes." + probe.name,
+                          fmt::format("point is outside the mesh ({})", box)});
+  }
+  return problems;
+}
+
+template std::vector<Diagnostic> check_monitors_in_mesh<2>(const formats::CaseConfig&, const mon::MonitorSpec&,
+                                                           const solver::ParticleMesh<2>&);
+template std::vector<Diagnostic> check_monitors_in_mesh<3>(const formats::CaseConfig&, const mon::MonitorSpec&,
+                                                           const solver::ParticleMesh<3>&);
+
 }  // namespace slidewave::postproc

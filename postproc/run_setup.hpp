@@ -10,6 +10,7 @@
 #include "formats/case_config.hpp"
 #include "formats/errors.hpp"
 #include "formats/georef.hpp"
+#include "solver/mesh/particle_mesh.hpp"
 #include "solver/monitors/monitor_spec.hpp"
 
 namespace slidewave::postproc {
@@ -46,5 +47,13 @@ solver::monitors::MonitorSpec make_monitor_spec(const formats::CaseConfig& confi
 // georeference, so `validate` can call it before `prep`; `georef` (when present) gives the CRS.
 std::vector<formats::Diagnostic> check_monitor_inputs(const formats::CaseConfig& config,
                                                       const std::optional<formats::Georef>& georef);
+
+// Lab cases have no DEM: their domain is the mesh. Probes and section points (local
+// coordinates, as in `spec`) outside the bounding box of the initial point cloud are
+// refused, naming the case file and key (run calls this once the mesh is read).
+template <int Dim>
+std::vector<formats::Diagnostic> check_monitors_in_mesh(const formats::CaseConfig& config,
+                                                        const solver::monitors::MonitorSpec& spec,
+                                                        const solver::ParticleMesh<Dim>& mesh);
 
 }  // namespace slidewave::postproc

@@ -171,3 +171,24 @@ line = [[385500, 3800600], [386400, 3800600]]
 
 }  // namespace
 }  // namespace slidewave::postproc
+
+namespace slidewave::postproc {
+namespace {
+
+// Lab cases: the domain is the mesh (a 2D flume 0..2 m long, 0..0.5 m high).
+TEST(BadMonitorInput, LabSectionOrProbeOutsideTheMeshIsNamed) {
+  auto mesh = solver::monitors::testing::box_mesh<2>({0, 0}, {2, 0.5}, {8, 2}, 0);
+  formats::CaseConfig config;
+  config.case_file = "flume/case.toml";
+  solver::monitors::MonitorSpec spec;
+  spec.sections = {{"gate", {{1.0, 0.0}, {1.0, 1.0}}, 0.0}, {"beyond", {{2.5, 0.0}, {2.5, 1.0}}, 0.0}};
+  spec.probes = {{"inside", {1.0, 0.2, 0.0}, false}, {"high", {1.0, 0.7, 0.0}, false}, {"gauge", {1.5, 9.0, 0.0}, true}};
+  const auto problems = check_monitors_in_mesh<2>(config, spec, mesh);
+  ASSERT_EQ(problems.size(), 2u) << joined(problems);
+  EXPECT_EQ(problems[0].key, "sections.beyond.line[0]");
+  EXPECT_NE(problems[0].message.find("outside the mesh"), std::string::npos);
+  EXPECT_EQ(problems[1].key, "probes.high");  // a gauge only needs its x inside
+}
+
+}  // namespace
+}  // namespace slidewave::postproc

@@ -9,6 +9,7 @@
 
 #include "formats/errors.hpp"
 #include "formats/georef.hpp"
+#include "formats/msh_file.hpp"
 #include "preproc/prep.hpp"
 #include "synthetic_terrain.hpp"
 
@@ -82,6 +83,24 @@ TEST(TerrainPrep, MeshVolumesMatchTheRastersAndGroupsAreNamed) {
   for (const auto& expected : std::set<std::pair<int, std::string>>{
            {3, "water"}, {3, "landslide"}, {2, "terrain"}, {2, "basal"}, {2, "dam"}, {2, "wall"}})
     EXPECT_TRUE(names.count(expected)) << expected.second;
+
+  // The run stage's own MSH reader (formats/msh_file.hpp) reads it: same groups, and its
+  // tetrahedra add up to the reported volumes.
+  const auto msh = slidewave::formats::read_msh(outcome.mesh);
+  for (const char* part : {"landslide", "water"}) {
+    double volume = 0.0;
+    for (std::size_t e : msh.elements_in_group(3, part)) {
+      const auto& a = msh.nodes[msh.tetrahedra.node(e, 0)];
+      std::array<std::array<double, 3>, 3> d;
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) d[k][i] = msh.nodes[msh.tetrahedra.node(e, k + 1)][i] - a[i];
+      volume += std::abs(d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+                         d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0])) / 6.0;
+    }
+    EXPECT_NEAR(volume, report["volumes"][part]["mesh"].get<double>(), 1e-5 * volume) << part;  // report: 6 digits
+  }
+  EXPECT_TRUE(msh.has_group(2, "basal"));
+  EXPECT_FALSE(msh.elements_in_group(2, "dam").empty());
 
   // Local coordinates: origin a round point near the AOI centre, georef.json says which.
   const auto georef = slidewave::formats::read_georef(t.dir / "build" / "georef.json");
@@ -209,4 +228,17 @@ TEST(TerrainChecks, CommandLineExitsWithThree) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 3) << read_file(t.dir / "out.txt");
   EXPECT_NE(read_file(t.dir / "out.txt").find("failure_surface.tif"), std::string::npos) << read_file(t.dir / "out.txt");
+}
+
+TEST(TerrainPrep, SlideThicknessRasterInsteadOfFailureSurface) {
+  SyntheticTerrain t("thickness");
+  t.failure = [](double x, double y) { return SyntheticTerrain::slide_thickness(x, y); };  // written as thickness
+  t.write();
+  fs::rename(t.dir / "failure_surface.tif", t.dir / "thickness.tif");
+  t.config.terrain->failure_surface.reset();
+  t.config.terrain->slide_thickness = t.dir / "thickness.tif";
+  const auto report = read_json(run_prep(t.config, Overwrite::forbid).report);
+  const double paraboloid = M_PI * t.slide_a * t.slide_b * t.slide_depth / 2.0;
+  EXPECT_NEAR(report["volumes"]["landslide"]["raster"].get<double>(), paraboloid, 0.005 * paraboloid);
+  EXPECT_LT(std::abs(report["volumes"]["landslide"]["relative_difference_percent"].get<double>()), 1.0);
 }

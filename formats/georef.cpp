@@ -14,11 +14,11 @@ nlohmann::ordered_json to_json(const Georef& g) {
   j["crs"] = {{"name", g.crs_name}, {"epsg", g.epsg}, {"wkt", g.crs_wkt}};
   j["origin"] = g.origin;
   j["local_frame"] = "x_crs = x_local + origin[0], y_crs = y_local + origin[1], z = elevation (m)";
-  j["dem_grid"] = {{"geotransform", g.dem_grid.geotransform},
-                   {"columns", g.dem_grid.columns},
-                   {"rows", g.dem_grid.rows}};
+  // DESIGN: "DEM grid (geotransform, size)"; size = [columns, rows] as GDAL's RasterXSize, RasterYSize.
+  j["dem"] = {{"file", g.dem},
+              {"geotransform", g.dem_grid.geotransform},
+              {"size", {g.dem_grid.columns, g.dem_grid.rows}}};
   j["aoi"] = g.aoi;
-  j["dem"] = g.dem;
   return j;
 }
 
@@ -43,12 +43,13 @@ Georef georef_from_json(const nlohmann::json& j, const std::filesystem::path& so
   g.epsg = field<int>(crs, "epsg", "crs.", source);
   g.crs_wkt = field<std::string>(crs, "wkt", "crs.", source);
   g.origin = field<std::array<double, 2>>(j, "origin", "", source);
-  const auto grid = field<nlohmann::json>(j, "dem_grid", "", source);
-  g.dem_grid.geotransform = field<std::array<double, 6>>(grid, "geotransform", "dem_grid.", source);
-  g.dem_grid.columns = field<int>(grid, "columns", "dem_grid.", source);
-  g.dem_grid.rows = field<int>(grid, "rows", "dem_grid.", source);
+  const auto grid = field<nlohmann::json>(j, "dem", "", source);
+  g.dem_grid.geotransform = field<std::array<double, 6>>(grid, "geotransform", "dem.", source);
+  const auto size = field<std::array<int, 2>>(grid, "size", "dem.", source);
+  g.dem_grid.columns = size[0];
+  g.dem_grid.rows = size[1];
+  if (grid.contains("file")) g.dem = field<std::string>(grid, "file", "dem.", source);
   g.aoi = field<std::array<double, 4>>(j, "aoi", "", source);
-  if (j.contains("dem")) g.dem = field<std::string>(j, "dem", "", source);
   return g;
 }
 

@@ -25,7 +25,7 @@ struct Georef {
   int epsg = 0;                     // its EPSG code, 0 when it has none
   std::string crs_name;             // e.g. "WGS 84 / UTM zone 33N"
   std::array<double, 2> origin{};   // CRS coordinates of the local (0, 0)
-  GridDefinition dem_grid;          // the DEM cells covering the AOI, in CRS coordinates
+  GridDefinition dem_grid;          // the DEM cells covering the AOI (JSON: dem.geotransform, dem.size)
   std::array<double, 4> aoi{};      // xmin, ymin, xmax, ymax in CRS units
   std::string dem;                  // file name of the source DEM (informative)
 

@@ -242,3 +242,30 @@ TEST(TerrainPrep, SlideThicknessRasterInsteadOfFailureSurface) {
   EXPECT_NEAR(report["volumes"]["landslide"]["raster"].get<double>(), paraboloid, 0.005 * paraboloid);
   EXPECT_LT(std::abs(report["volumes"]["landslide"]["relative_difference_percent"].get<double>()), 1.0);
 }
+
+TEST(Georef, JsonRoundTripKeepsEveryField) {
+  slidewave::formats::Georef g;
+  g.crs_wkt = "PROJCRS[...]";
+  g.epsg = 32633;
+  g.crs_name = "WGS 84 / UTM zone 33N";
+  g.origin = {295500.0, 5126500.0};
+  g.dem_grid.geotransform = {293450.0, 10.0, 0.0, 5128010.0, 0.0, -10.0};
+  g.dem_grid.columns = 402;
+  g.dem_grid.rows = 302;
+  g.aoi = {293460.0, 5125000.0, 297460.0, 5128000.0};
+  g.dem = "dem.tif";
+  const auto j = nlohmann::json::parse(to_json(g).dump());
+  EXPECT_EQ(j["dem"]["size"][0], 402);  // DESIGN: the DEM grid as geotransform and size
+  const auto back = slidewave::formats::georef_from_json(j, "georef.json");
+  EXPECT_EQ(back.crs_wkt, g.crs_wkt);
+  EXPECT_EQ(back.epsg, g.epsg);
+  EXPECT_EQ(back.origin, g.origin);
+  EXPECT_EQ(back.dem_grid.geotransform, g.dem_grid.geotransform);
+  EXPECT_EQ(back.dem_grid.columns, 402);
+  EXPECT_EQ(back.dem_grid.rows, 302);
+  EXPECT_EQ(back.aoi, g.aoi);
+  EXPECT_EQ(back.to_crs(1.0, 2.0), (std::array<double, 2>{295501.0, 5126502.0}));
+  nlohmann::json broken = j;
+  broken.erase("origin");
+  EXPECT_THROW(slidewave::formats::georef_from_json(broken, "georef.json"), InputError);
+}

@@ -252,16 +252,14 @@ void extract(const Triangulation<Dim>& t, ParticleMesh<Dim>& mesh, RemeshStats& 
   std::vector<std::uint8_t> in_element(nodes.size(), 0);
   std::fill(nodes.free_surface.begin(), nodes.free_surface.end(), std::uint8_t{0});
   stats.free_surface_faces = 0;
+  std::vector<typename Cgal<Dim>::Cell> wedges;
 
   for (auto c : Cgal<Dim>::cells(t)) {
     if (c->info() == no_index) continue;
     const auto ids = cell_nodes<Dim>(c);
     elements.nodes.push_back(ids);
-    std::int32_t material = element_material(nodes, ids);
-    for (int k = 0; k <= Dim && material == no_index; ++k) {  // a wall wedge: its wet neighbour's
-      const auto nb = c->neighbor(k);
-      if (!t.is_infinite(nb) && nb->info() != no_index) material = element_material(nodes, cell_nodes<Dim>(nb));
-    }
+    const std::int32_t material = element_material(nodes, ids);
+    if (material == no_index) wedges.push_back(c);  // a wall wedge: no fluid node votes
     elements.material.push_back(material);
     for (const auto i : ids) in_element[static_cast<std::size_t>(i)] = 1;
     for (int k = 0; k <= Dim; ++k) {
@@ -278,6 +276,16 @@ void extract(const Triangulation<Dim>& t, ParticleMesh<Dim>& mesh, RemeshStats& 
         if (!is_rigid(nodes.kind[static_cast<std::size_t>(i)])) nodes.free_surface[static_cast<std::size_t>(i)] = 1;
     }
   }
+  // Wall wedges take the material of a kept neighbour, layer by layer as they were kept
+  // (element index = cell info, both in iteration order).
+  for (int layer = 0; layer < wedge_layers && !wedges.empty(); ++layer)
+    for (const auto& c : wedges) {
+      auto& material = elements.material[static_cast<std::size_t>(c->info())];
+      for (int k = 0; k <= Dim && material == no_index; ++k) {
+        const auto nb = c->neighbor(k);
+        if (!t.is_infinite(nb) && nb->info() != no_index) material = elements.material[static_cast<std::size_t>(nb->info())];
+      }
+    }
   stats.boundary_faces = boundary.size();
   stats.free_surface_nodes = stats.isolated_nodes = 0;
   for (std::size_t i = 0; i < nodes.size(); ++i) {

@@ -64,6 +64,8 @@ TEST(GmshFiles, WaterCubeWithSlipWallsIn3D) {
   const double box = 0.4 * 0.4 * 0.6;
   const double volume = solver::total_measure(mesh);
   EXPECT_NEAR(volume, box, 1e-9 * box);
+  // Every element has a material, wedges of rigid nodes included (up to 3 layers deep).
+  for (const auto m : mesh.elements.material) ASSERT_EQ(m, 0);
   RecordProperty("volume_error", std::to_string((volume - box) / box));
 }
 

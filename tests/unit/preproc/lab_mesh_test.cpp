@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "formats/errors.hpp"
 #include "formats/atomic_file.hpp"
 #include "preproc/lab_mesh.hpp"
@@ -19,7 +21,9 @@ namespace {
 const fs::path data_dir = PREPROC_TEST_DATA;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("slidewave_preproc_test_" + name);
+  // One folder per process: other worktrees' test runs share /tmp.
+  const fs::path dir =
+      fs::temp_directory_path() / ("slidewave_preproc_test_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

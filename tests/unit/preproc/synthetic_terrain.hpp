@@ -11,6 +11,8 @@
 #include <functional>
 #include <string>
 
+#include <unistd.h>
+
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
@@ -43,7 +45,9 @@ struct SyntheticTerrain {
   formats::CaseConfig config;
 
   explicit SyntheticTerrain(const std::string& name) {
-    dir = std::filesystem::temp_directory_path() / ("slidewave_synthetic_" + name);
+    // One folder per process: other worktrees' test runs share /tmp.
+    dir = std::filesystem::temp_directory_path() /
+          ("slidewave_synthetic_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     config.case_file = dir / "case.toml";

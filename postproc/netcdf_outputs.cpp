@@ -129,8 +129,10 @@ int time_variable(NcFile& nc, int time_dim) {
 }
 
 void xy_attributes(NcFile& nc, int x, int y, bool projected, const char* what) {
-  nc.text(x, "standard_name", projected ? "projection_x_coordinate" : "x");
-  nc.text(y, "standard_name", projected ? "projection_y_coordinate" : "y");
+  if (projected) {  // lab cases: local coordinates, for which CF has no standard name
+    nc.text(x, "standard_name", "projection_x_coordinate");
+    nc.text(y, "standard_name", "projection_y_coordinate");
+  }
   nc.text(x, "long_name", std::string("x of the ") + what);
   nc.text(y, "long_name", std::string("y of the ") + what);
   nc.text(x, "units", "m");

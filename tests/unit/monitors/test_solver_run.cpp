@@ -7,7 +7,8 @@
 // Without remeshing: over 0.1 s the Lagrangian mesh stays valid, and the scheme keeps the
 // volume to the fluid's compressibility. With the remesher of today, the alpha-shape filter
 // adds or drops elements at the front and the walls (a 0.3 s run changed the water volume
-// by +23%): volume beyond the gate that never crossed it, which no section can see.
+// by +23%, +27% after the node-management rework): volume beyond the gate that never crossed
+// it, which no section can see.
 #include <gtest/gtest.h>
 
 #include <cmath>

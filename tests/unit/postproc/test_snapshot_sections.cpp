@@ -42,3 +42,23 @@ TEST(SnapshotSections, LateSectionEqualsTheMonitoredOneAtSnapshotTimes) {
 
 }  // namespace
 }  // namespace slidewave::postproc
+
+namespace slidewave::postproc {
+namespace {
+
+TEST(PostWithoutStations, ACaseWithoutProbesOrSectionsStillGetsItsFiles) {
+  auto c = testing::make_case("empty");
+  c.config.sections.clear();
+  c.config.probes.clear();
+  testing::run_synthetic(c);
+  run_post(c.config, {false, false});
+  for (const char* name : {"sections.nc", "probes.nc", "sections.csv", "probes.csv", "maxima.nc", "maps/eta_max.tif"})
+    EXPECT_TRUE(std::filesystem::exists(c.dir / "out" / name)) << name;
+  int nc = -1;
+  ASSERT_EQ(nc_open((c.dir / "out" / "sections.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
+  nc_close(nc);
+  std::filesystem::remove_all(c.dir);
+}
+
+}  // namespace
+}  // namespace slidewave::postproc

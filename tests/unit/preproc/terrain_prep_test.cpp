@@ -11,6 +11,7 @@
 #include "formats/georef.hpp"
 #include "formats/msh_file.hpp"
 #include "preproc/prep.hpp"
+#include "solver/mesh/mesh_from_msh.hpp"
 #include "synthetic_terrain.hpp"
 
 namespace fs = std::filesystem;
@@ -268,4 +269,27 @@ TEST(Georef, JsonRoundTripKeepsEveryField) {
   nlohmann::json broken = j;
   broken.erase("origin");
   EXPECT_THROW(slidewave::formats::georef_from_json(broken, "georef.json"), InputError);
+}
+
+TEST(TerrainPrep, SolverBuildsItsPointCloudFromPrepsMesh) {
+  SyntheticTerrain t("pointcloud");
+  t.write();
+  const PrepOutcome outcome = run_prep(t.config, Overwrite::forbid);
+  const auto msh = slidewave::formats::read_msh(outcome.mesh);
+  const auto cloud = slidewave::solver::particle_mesh_from_msh<3>(
+      msh, {{"landslide", 0, {}}, {"water", 1, {}}}, {"rock", "water"});
+  std::array<std::size_t, 2> fluid{};
+  std::map<slidewave::solver::BoundaryGroup, std::size_t> rigid;
+  const auto& nodes = cloud.nodes;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes.material[i] >= 0)
+      ++fluid[nodes.material[i]];
+    else
+      ++rigid[nodes.group[i]];
+  }
+  EXPECT_GT(fluid[0], 100u) << "slide nodes";
+  EXPECT_GT(fluid[1], 100u) << "water nodes";
+  using slidewave::solver::BoundaryGroup;
+  for (auto g : {BoundaryGroup::terrain, BoundaryGroup::basal, BoundaryGroup::dam, BoundaryGroup::wall})
+    EXPECT_GT(rigid[g], 0u) << static_cast<int>(g);
 }

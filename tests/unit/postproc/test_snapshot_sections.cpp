@@ -62,3 +62,55 @@ TEST(PostWithoutStations, ACaseWithoutProbesOrSectionsStillGetsItsFiles) {
 
 }  // namespace
 }  // namespace slidewave::postproc
+
+namespace slidewave::postproc {
+namespace {
+
+// A 2D lab case (no DEM, no georef): series only, per unit width, in local coordinates.
+TEST(PostLabCase, TwoDimensionalRunGivesSeriesPerUnitWidthAndNoMaps) {
+  namespace mon = solver::monitors;
+  const auto dir = std::filesystem::temp_directory_path() / ("slidewave_post_lab_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  formats::CaseConfig config;
+  config.case_dir = dir;
+  config.case_file = dir / "case.toml";
+  config.geometry = formats::GeometrySection{dir / "flume.geo", 2};
+  formats::MaterialSection water;
+  config.materials = {{"water", water}};
+  config.sections = {formats::SectionLine{"gate", {{1.5, 0.0}, {1.5, 1.0}}, std::nullopt, ""}};
+  config.probes = {formats::ProbeSection{"wg1", 0.5, 0.0, std::nullopt}, formats::ProbeSection{"p1", 0.5, 0.0, 0.1}};
+  const auto spec = make_monitor_spec(config, {"water"}, std::nullopt, 2);
+  mon::RunMonitors<2> monitors(spec);
+  mon::MonitorTable table({{"time", "s", "simulated time"}});
+  table.add_columns(monitors.columns());
+  auto mesh = mon::testing::box_mesh<2>({0, 0}, {1, 0.4}, {10, 4}, 0);
+  for (int s = 0; s <= 10; ++s) {
+    if (s > 0) mon::testing::advance<2>(mesh, [](const solver::Vec<2>&) { return solver::Vec<2>{0.1, 0}; }, 0.1);
+    std::vector<double> row{0.1 * s};
+    const auto values = monitors.sample(mesh, 0.1 * s);
+    row.insert(row.end(), values.begin(), values.end());
+    table.append_row(row);
+  }
+  std::filesystem::create_directories(dir / "run");
+  table.write(dir / "run" / "monitors.h5");
+  run_post(config, {false, false});
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "maps"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "maxima.nc"));
+  int nc = -1, var = -1;
+  ASSERT_EQ(nc_open((dir / "out" / "probes.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(nc, "water_depth", &var), NC_NOERR);
+  std::vector<double> depth(2 * 11);
+  ASSERT_EQ(nc_get_var_double(nc, var, depth.data()), NC_NOERR);
+  EXPECT_NEAR(depth[11], 0.4, 1e-12);  // station 1 is the gauge (probes first, then gauges)
+  nc_close(nc);
+  ASSERT_EQ(nc_open((dir / "out" / "sections.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(nc, "water_discharge", &var), NC_NOERR);
+  char units[32] = {};
+  ASSERT_EQ(nc_get_att_text(nc, var, "units", units), NC_NOERR);
+  EXPECT_STREQ(units, "m2 s-1");
+  nc_close(nc);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace slidewave::postproc

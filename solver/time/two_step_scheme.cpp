@@ -331,7 +331,11 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     double d_n = 0.0;
     for (int i = 0; i < Dim; ++i)
       for (int j = 0; j < Dim; ++j) d_n += normal[i] * 0.5 * (L[i][j] + L[j][i]) * normal[j];
-    const double surface_pressure = 2.0 * element_viscosity_[e] * d_n;
+    // The traction-free pressure 2 mu d_n with the capped (stabilization) viscosity: with the
+    // full mu_bar of a yield-stress material at rest this explicit term feeds back into
+    // the velocity with a gain above 1 and the iteration diverges (materials/material.hpp).
+    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
+    const double surface_pressure = 2.0 * stabilization_viscosity(materials_, material, element_viscosity_[e]) * d_n;
     std::array<double, Dim> a_n;
     for (int a = 0; a < Dim; ++a) {
       const auto node = static_cast<std::size_t>(face_nodes[a]);
@@ -342,7 +346,6 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
         a_n[a] += acceleration * normal[i];
       }
     }
-    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
     double diagonal[Dim], rhs[Dim];
     fem::free_surface_face<Dim>(measure, w.element_volume[e], w.element_tau[e], material.density, surface_pressure,
                                 a_n, diagonal, rhs);

@@ -40,8 +40,12 @@ double apparent_viscosity(const Material& material, const ViscosityContext& cont
   return material.viscosity + tau0 * regularized_inverse_rate(material.regularization, context.equivalent_strain_rate);
 }
 
-double stabilization_viscosity(const MaterialTable& table, const Material& material, double apparent) {
-  return std::min(apparent, std::max(table.max_stabilization_viscosity, material.viscosity));
+double stabilization_viscosity(const MaterialTable& table, const Material& /*material*/, double apparent) {
+  // The same cap for every material, Newtonian included: a tau set by a large viscosity
+  // (or a free-surface pressure 2 mu d_n with it) makes the staggered velocity-pressure
+  // iteration of the scheme diverge once mu > ~ rho h^2 / dt; measured on a 50 Pa s
+  // Newtonian layer (tests/unit/materials). More pressure diffusion is the price.
+  return std::min(apparent, table.max_stabilization_viscosity);
 }
 
 double stabilization_viscosity(const MaterialTable& table, double apparent) {

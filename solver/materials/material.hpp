@@ -27,15 +27,19 @@
 //   - options of the table: log-space under-relaxation of the update (viscosity_relaxation)
 //     and a number of iterations after which mu_bar is frozen for the rest of the step
 //     (viscosity_update_iterations; 1 lags mu_bar by one time step);
-//   - a cap of the viscosity inside the FIC stabilization parameter tau only
-//     (stabilization_viscosity): with the full mu_bar, tau ~ h^2 / (8 mu_bar) would vanish
-//     and leave the equal-order pressure without stabilization exactly where the material
-//     is at rest; the momentum matrix keeps the full mu_bar;
+//   - a cap of the viscosity inside the FIC stabilization terms only (stabilization_viscosity):
+//     with the full mu_bar, tau ~ h^2 / (8 mu_bar) would vanish and leave the equal-order
+//     pressure without stabilization exactly where the material is at rest; and the
+//     free-surface term's pressure 2 mu_bar d_n, taken from the velocity iterate, feeds back
+//     into the velocity with a gain ~ 2 mu / (mu + rho h^2 / dt): above 1 for a stiff
+//     material, and the pressure then grows tenfold per iteration (measured). The
+//     momentum matrix keeps the full mu_bar;
 //   - the momentum matrix spans many decades of viscosity: cases with yield-stress
-//     materials use the direct solver (CHOLMOD) for momentum, not CG, and the full bulk
-//     tangent kappa dt (SchemeSettings::bulk_tangent_factor large): with the cap
-//     rho h^2 / dt, a slab of stiff (mu_bar >> rho h^2 / dt) material lets the staggered
-//     velocity-pressure iteration overshoot and the pressure grows without bound.
+//     materials use the direct solver (CHOLMOD) for momentum, not CG, and tolerances of
+//     1e-3 (the Picard iteration gains little below; tests/unit/materials and the cases).
+//   Measured (tests/unit/materials/test_yield_layers.cpp): a Bingham layer below yield stays
+//   at 1.5e-5 of its Newtonian speed with 1-2 iterations per step at dt = 5 ms; flowing
+//   layers and sliding blocks need 10-25 Picard iterations per step.
 //
 // Mixed elements (nodes of different materials, e.g. at the water-slide interface) take
 // the material held by most of their non-rigid nodes; a tie goes to the lower material
@@ -79,8 +83,8 @@ struct MaterialTable {
   // Upper bound of the viscosity used inside the FIC stabilization parameter tau:
   // a yield-stress material at rest has mu_bar ~ m * tau_0 (huge), which would make
   // tau ~ h^2 / (8 mu_bar) vanish and leave the equal-order pressure unstabilized.
-  // The momentum equation keeps the full mu_bar; only tau uses
-  // min(mu_bar, max(this, plastic viscosity mu)): a Newtonian fluid is never capped.
+  // The momentum equation keeps the full mu_bar; only tau and the free-surface pressure
+  // 2 mu d_n of the FIC boundary term use min(mu_bar, this), for every material.
   double max_stabilization_viscosity = 0.1;  // Pa s
   // Weight of the new Picard value of mu_bar, in log space (relaxed_viscosity): 1 is plain
   // Picard, 0.5 the geometric mean of the new and previous iterates.

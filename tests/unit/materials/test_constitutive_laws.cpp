@@ -146,18 +146,16 @@ TEST(BasalGroups, DefaultIsTheBasalGroupAndCanBeWidened) {
   EXPECT_FALSE(is_basal_group(table, BoundaryGroup::none));
 }
 
-TEST(Stabilization, CapOnlyAboveThePlasticViscosity) {
+TEST(Stabilization, CapForEveryMaterialOnlyAboveIt) {
   MaterialTable table;
   table.max_stabilization_viscosity = 0.1;
-  Material honey;
-  honey.viscosity = 10.0;  // a viscous Newtonian fluid keeps its own tau
-  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, honey, 10.0), 10.0);
   const auto sand = bingham(200.0, 1.0e-3, 1000.0);
   const double at_rest = apparent_viscosity(sand, {0.0, 0.0, false});
   EXPECT_DOUBLE_EQ(stabilization_viscosity(table, sand, at_rest), 0.1);
   EXPECT_DOUBLE_EQ(stabilization_viscosity(table, sand, 0.05), 0.05);
-  const auto mud = bingham(100.0, 2.0, 1000.0);  // plastic viscosity above the cap
-  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, mud, 1e5), 2.0);
+  Material water;
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, water, 1.0e-3), 1.0e-3);
+  EXPECT_DOUBLE_EQ(stabilization_viscosity(table, 1.0e-3), 1.0e-3);
 }
 
 TEST(Picard, RelaxedUpdateIsTheWeightedGeometricMean) {

@@ -1,0 +1,22 @@
+# fritz-2d: prep -> run with the slidewave executable (SLIDEWAVE=<built executable>).
+# Outside CI (minutes to hours); the coarse CI version is named in README.md.
+SLIDEWAVE ?= slidewave
+
+.PHONY: all validate prep run clean
+
+all: run
+
+validate:
+	$(SLIDEWAVE) validate case.toml
+	$(SLIDEWAVE) validate case_fr17.toml
+
+prep:
+	$(SLIDEWAVE) prep case.toml
+	$(SLIDEWAVE) prep case_fr17.toml
+
+run: prep
+	$(SLIDEWAVE) run case.toml
+	$(SLIDEWAVE) run case_fr17.toml
+
+clean:
+	rm -rf build run out

@@ -1,0 +1,40 @@
+// Fritz (2002) granular slide on a 45 deg ramp into a flume (Fr = 1.7, slide only), 2D. Our choices where
+// the reference paper is silent (README): still water h = 0.3 m (a Fritz depth), slide
+// thickness s = 0.12 m, slide length d = 0.3 m, its front 0.61 m up the ramp from the
+// still-water line (the paper's impact 0.175 s after release at 3.17 m/s), flume 4 m past
+// the shoreline. x = 0 at the shoreline (ramp meets still water), y = 0 the flume floor;
+// x* along the ramp from the shoreline (P1 at x* = -0.4 m, P2 at -0.07 m).
+// Physical groups: surfaces "landslide" (and "water"), curves "basal" (the ramp: 24 deg basal
+// friction), "wall" (floor, far wall).
+hw = 0.3; d = 0.3; sl = 0.12; gap = 0.61;
+h = 0.01;
+c = Cos(Pi / 4); s = Sin(Pi / 4);
+// Ramp: from the shoreline (0, hw) up-left to 2 m along the ramp, down-right to the toe (hw, 0).
+Point(1) = {-2.0 * c, hw + 2.0 * s, 0, 2 * h};
+Point(2) = {-(gap + d) * c, hw + (gap + d) * s, 0, h};   // slide, rear bottom
+Point(3) = {-gap * c, hw + gap * s, 0, h};               // slide, front bottom
+Point(4) = {0, hw, 0, h};                                // shoreline
+Point(5) = {hw, 0, 0, h};                                // toe
+Point(6) = {4.0, 0, 0, 2 * h};
+Point(7) = {4.0, hw, 0, 2 * h};
+Point(8) = {4.0, 1.0, 0, 2 * h};
+Point(9) = {-gap * c + sl * s, hw + gap * s + sl * c, 0, h};        // slide, front top
+Point(10) = {-(gap + d) * c + sl * s, hw + (gap + d) * s + sl * c, 0, h}; // slide, rear top
+Line(1) = {1, 2};
+Line(2) = {2, 3};   // ramp under the slide
+Line(3) = {3, 4};
+Line(4) = {4, 5};   // submerged ramp
+Line(5) = {5, 6};   // floor
+Line(6) = {6, 7};   // far wall, wet
+Line(7) = {7, 8};   // far wall, dry
+Line(8) = {7, 4};   // still-water surface
+Line(9) = {3, 9};
+Line(10) = {9, 10};
+Line(11) = {10, 2};
+Curve Loop(1) = {2, 9, 10, 11};
+Plane Surface(1) = {1};
+Physical Surface("landslide") = {1};
+
+// Slide only (no water): the ramp ends on a dry floor.
+Physical Curve("basal") = {1, 2, 3, 4};
+Physical Curve("wall") = {5, 6, 7};

@@ -28,16 +28,22 @@ DOCS = os.path.join(ROOT, "docs")
 LOGS = os.path.join(ROOT, "build", "validation")
 
 
+def takes_part(folder):
+    """A case follows the contract when its Makefile (or ../pipeline.mk it includes) writes
+    out/validation.json from a `validate` target. Some cases use `validate` for
+    `slidewave validate` only: they are listed as not taking part, not run."""
+    with open(os.path.join(folder, "Makefile"), encoding="utf-8") as f:
+        text = f.read()
+    return "include ../pipeline.mk" in text or ("validate:" in text and "out/validation.json" in text)
+
+
 def cases_with_validate():
-    found = []
+    found, other = [], []
     for name in sorted(os.listdir(CASES)):
         folder = os.path.join(CASES, name)
-        if not os.path.isfile(os.path.join(folder, "Makefile")):
-            continue
-        probe = subprocess.run(["make", "-s", "-C", folder, "-n", "validate"], capture_output=True, text=True)
-        if probe.returncode == 0:
-            found.append(name)
-    return found
+        if os.path.isfile(os.path.join(folder, "Makefile")):
+            (found if takes_part(folder) else other).append(name)
+    return found, other
 
 
 def run_case(name, slidewave, res):
@@ -118,7 +124,7 @@ def main():
     parser.add_argument("--no-run", action="store_true", help="aggregate existing out/validation.json only")
     args = parser.parse_args()
 
-    names = args.case or cases_with_validate()
+    names, others = (args.case, []) if args.case else cases_with_validate()
     outcomes = {}
     for name in names:
         json_path = os.path.join(CASES, name, "out", "validation.json")
@@ -162,6 +168,9 @@ def main():
         lines.append(f"| {name} | {document.get('resolution')} | {passed} / {len(document['quantities'])} | "
                      f"{wall} | {memory} |")
     lines.append("")
+    if others:
+        lines += ["Cases without a `validate` target writing `out/validation.json` (not run): "
+                  + ", ".join(f"`{n}`" for n in others) + ".", ""]
     for name, outcome in outcomes.items():
         lines += case_section(name, outcome)
 

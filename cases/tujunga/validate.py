@@ -114,6 +114,29 @@ def save_overlay(path, dem_lake, wet, gt):
     os.replace(path + ".partial.png", path)
 
 
+def map_checks(run_dir, case, resolve, map_path, overlay):
+    q = []
+    map_ds = gdal.Open(map_path)
+    dem_ds = gdal.Open(resolve(case["terrain"]["dem"]))
+    same_crs = osr.SpatialReference(wkt=map_ds.GetProjection()).IsSame(dem_ds.GetSpatialRef())
+    q.append(vt.at_least("map CRS is the DEM's (IsSame)", 1.0 if same_crs else 0.0, 1.0, "", "DEM CRS"))
+    mg, dg = map_ds.GetGeoTransform(), dem_ds.GetGeoTransform()
+    shift = max(abs(((mg[0] - dg[0]) / dg[1] + 0.5) % 1.0 - 0.5), abs(((mg[3] - dg[3]) / dg[5] + 0.5) % 1.0 - 0.5))
+    q.append(vt.at_most("map cell corners off the DEM's grid", shift, 1e-6, "DEM cells", "0 (DESIGN: aligned)"))
+
+    threshold = float(case.get("output", {}).get("wet_threshold", 0.01))
+    lake = dem_lake_on_grid(resolve(case["terrain"]["dem"]), map_ds, float(case["reservoir"]["level"]),
+                            case["reservoir"]["seed"], resolve(case["dam"]["footprint"]))
+    wet = initial_wet_on_map(run_dir, map_ds, threshold)
+    iou = float((lake & wet).sum() / max((lake | wet).sum(), 1))
+    q.append(vt.at_least("initial lake vs DEM lake (intersection over union)", iou, 0.8, "",
+                         "DEM below the level, connected to the seed",
+                         f"{int(wet.sum())} wet cells, {int(lake.sum())} DEM lake cells"))
+    save_overlay(overlay, lake, wet, mg)
+
+    return q
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -130,32 +153,35 @@ def main():
         q.append(vt.at_most(f"{part} volume, mesh vs raster", abs(v["relative_difference_percent"]), 1.0, "%",
                             "raster-integrated (issue 5)", f"mesh {v['mesh']:.4g} m3, raster {v['raster']:.4g} m3"))
 
-    map_ds = gdal.Open(os.path.join(run_dir, "out", "maps", "eta_max.tif"))
-    dem_ds = gdal.Open(resolve(case["terrain"]["dem"]))
-    same_crs = osr.SpatialReference(wkt=map_ds.GetProjection()).IsSame(dem_ds.GetSpatialRef())
-    q.append(vt.at_least("map CRS is the DEM's (IsSame)", 1.0 if same_crs else 0.0, 1.0, "", "DEM CRS"))
-    mg, dg = map_ds.GetGeoTransform(), dem_ds.GetGeoTransform()
-    shift = max(abs(((mg[0] - dg[0]) / dg[1] + 0.5) % 1.0 - 0.5), abs(((mg[3] - dg[3]) / dg[5] + 0.5) % 1.0 - 0.5))
-    q.append(vt.at_most("map cell corners off the DEM's grid", shift, 1e-6, "DEM cells", "0 (DESIGN: aligned)"))
-
-    threshold = float(case.get("output", {}).get("wet_threshold", 0.01))
-    lake = dem_lake_on_grid(resolve(case["terrain"]["dem"]), map_ds, float(case["reservoir"]["level"]),
-                            case["reservoir"]["seed"], resolve(case["dam"]["footprint"]))
-    wet = initial_wet_on_map(run_dir, map_ds, threshold)
-    iou = float((lake & wet).sum() / max((lake | wet).sum(), 1))
-    q.append(vt.at_least("initial lake vs DEM lake (intersection over union)", iou, 0.8, "",
-                         "DEM below the level, connected to the seed",
-                         f"{int(wet.sum())} wet cells, {int(lake.sum())} DEM lake cells"))
+    map_path = os.path.join(run_dir, "out", "maps", "eta_max.tif")
+    envelopes = os.path.join(run_dir, "run", "envelopes.h5")
     overlay = os.path.join(run_dir, "out", "validation", "lake_overlay.png")
-    save_overlay(overlay, lake, wet, mg)
+    if os.path.isfile(map_path) and os.path.isfile(envelopes):
+        q += map_checks(run_dir, case, resolve, map_path, overlay)
+    else:
+        why = "no out/maps/eta_max.tif" if not os.path.isfile(map_path) else "no run/envelopes.h5"
+        why += " (the run wrote no run/envelopes.h5, so post wrote no maps)"
+        for name in ("map CRS is the DEM's (IsSame)", "map cell corners off the DEM's grid",
+                     "initial lake vs DEM lake (intersection over union)"):
+            q.append(vt.at_least(name, None, 1.0, "", "the DEM", why))
 
     materials = [case["parts"][p]["material"] for p in ("water", "landslide")]
     from_monitors = monitor_volumes(os.path.join(run_dir, "run", "monitors.h5"), materials)
     snaps = snapshot_volumes(run_dir) if len(from_monitors) < len(materials) else {}
+    series = {}
     for m in materials:
         values, source = from_monitors.get(m, (np.array(snaps.get(m, [])), "element volumes of the snapshots"))
+        series[m] = values
         drift = float(np.max(np.abs(values - values[0])) / values[0] * 100) if len(values) > 1 and values[0] > 0 else None
         q.append(vt.at_most(f"volume change of {m} over the run (max)", drift, 2.0, "%", "conserved (issue 7)", source))
+    # Water and rock together: tells a real loss from volume moved between the two materials
+    # by the rule that gives a mixed element one material.
+    if all(len(series[m]) > 1 and len(series[m]) == len(series[materials[0]]) for m in materials):
+        total = sum(series[m] for m in materials)
+        drift = float(np.max(np.abs(total - total[0])) / total[0] * 100)
+    else:
+        drift = None
+    q.append(vt.at_most("volume change of water + rock over the run (max)", drift, 2.0, "%", "conserved (issue 7)"))
 
     vt.write_validation(out_json, "tujunga", os.path.basename(os.path.normpath(run_dir)), q,
                         reference="the inputs (hypothetical event, no observations)",

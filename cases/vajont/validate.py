@@ -234,9 +234,12 @@ def main():
                        "" if duration is not None else "the slide had not stopped by the end of the run"))
 
     # Runup (Sec. 4.8) from the envelope map of post.
-    runup = north_flank_runup(os.path.join(run_dir, "out", "maps"), axis)
+    maps = os.path.join(run_dir, "out", "maps")
+    has_map = os.path.isfile(os.path.join(maps, "eta_max.tif"))
+    runup = north_flank_runup(maps, axis) if has_map else None
     q.append(vt.within("max runup on the north flank", runup, 900, 950, "m a.s.l.",
-                       "910 (paper); 200-250 m above the lake (Table 1)"))
+                       "910 (paper); 200-250 m above the lake (Table 1)",
+                       "" if has_map else "no out/maps/eta_max.tif (the run wrote no run/envelopes.h5)"))
 
     # Dam (Sec. 4.7).
     overtop = first_time_above(t, monitors.get("gauge.dam_crown.eta", np.full_like(t, np.nan)), crest)
@@ -267,6 +270,16 @@ def main():
             source = f"element volumes of {len(snaps)} snapshots"
         q.append(vt.at_most(f"volume change of {material} over the run (max)", drift, 2.0, "%",
                             "conserved (issue 7)", source))
+
+    # Water and rock together: a real loss, or volume moved between the materials by the rule
+    # that gives a mixed element one material?
+    both = [f"volume.{water}", f"volume.{rock}"]
+    if all(c in monitors for c in both):
+        total, source = monitors[both[0]] + monitors[both[1]], "monitor columns, every step"
+    else:
+        total, source = [s["volume_rock"] + s["volume_water"] for s in snaps], "snapshots"
+    q.append(vt.at_most("volume change of water + rock over the run (max)", volume_drift(None, total), 2.0, "%",
+                        "conserved (issue 7)", source))
 
     plots = plot(os.path.join(run_dir, "out", "validation"), monitors, snaps, level, crest)
     resources = vt.stage_resources(os.path.join(run_dir, "logs"))

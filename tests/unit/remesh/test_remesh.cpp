@@ -289,7 +289,7 @@ TEST(Remesh, InsertionIn3DKeepsTheVolumeAndGivesAValidMesh) {
   EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12);
   const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
   EXPECT_GE(stats.nodes_inserted, 4u * 4u * 4u) << "at least one split in each of the 64 cubes";
-  EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12) << "centroid insertion keeps the domain";
+  EXPECT_NEAR(solver::total_measure(mesh), volume, 1e-12) << "midpoint insertion keeps the domain";
   for (const auto& element : mesh.elements.nodes)
     for (const auto i : element) ASSERT_LT(static_cast<std::size_t>(i), mesh.nodes.size());
 }

@@ -12,6 +12,9 @@ hypothetical event, so the references are the inputs themselves).
                            DEM's lake (cells below the level, connected to the seed, east of the
                            dam): intersection over union, computed on the map grid. A map shifted
                            by one cell or flipped loses most of the narrow canyon lake.
+  water on the DEM's lake  the water nodes of the first snapshot, moved back to the CRS with
+                           georef.json's origin, on the DEM's lake (grown by one cell): >= 98 %.
+                           Works without maps; out/validation/water_on_hillshade.png draws it.
   volume conservation      max |V(t) - V(0)| / V(0) per material over the run (issue 7: 2 %).
 
 Plot: out/validation/lake_overlay.png (DEM lake outline on the initial wet cells).
@@ -69,7 +72,8 @@ def dem_lake_on_grid(dem_path, map_ds, level, seed, dam_path):
     dam = gdal.GetDriverByName("MEM").Create("", warped.RasterXSize, warped.RasterYSize, 1, gdal.GDT_Byte)
     dam.SetGeoTransform(gt)
     dam.SetProjection(warped.GetProjection())
-    gdal.RasterizeLayer(dam, [1], ogr.Open(dam_path).GetLayer(0), burn_values=[1], options=["ALL_TOUCHED=TRUE"])
+    dam_source = ogr.Open(dam_path)  # kept alive while its layer is used (GDAL's ownership)
+    gdal.RasterizeLayer(dam, [1], dam_source.GetLayer(0), burn_values=[1], options=["ALL_TOUCHED=TRUE"])
     below = (z < level) & (dam.GetRasterBand(1).ReadAsArray() == 0)
     labels, _ = ndimage.label(below)
     col, row = int((seed[0] - gt[0]) / gt[1]), int((seed[1] - gt[3]) / gt[5])
@@ -112,6 +116,70 @@ def save_overlay(path, dem_lake, wet, gt):
     fig.savefig(path + ".partial.png", dpi=110)
     plt.close(fig)
     os.replace(path + ".partial.png", path)
+
+
+def initial_water_nodes(run_dir, water):
+    """(x, y) in the CRS of the water nodes of the first snapshot (georef.json's origin)."""
+    with open(os.path.join(run_dir, "build", "georef.json"), encoding="utf-8") as f:
+        origin = json.load(f)["origin"]
+    first = sorted(glob.glob(os.path.join(run_dir, "run", "snapshots", "step_*.h5")))[0]
+    with h5py.File(first, "r") as f:
+        names = f.attrs["material_names"]
+        names = (names.decode() if isinstance(names, bytes) else str(names)).splitlines()
+        x = f["coordinates"][()]
+        material = f["node_material"][()]
+    water_nodes = x[material == names.index(water)]
+    return water_nodes[:, 0] + origin[0], water_nodes[:, 1] + origin[1]
+
+
+def hillshade(z, cell):
+    """Lambert shading of the DEM, light from the north-west at 45 degrees."""
+    gy, gx = np.gradient(z, cell)
+    normal = np.dstack((-gx, gy, np.ones_like(z)))  # rows run south: d/dy = -d/drow
+    normal /= np.linalg.norm(normal, axis=2, keepdims=True)
+    light = np.array([-1.0, 1.0, np.sqrt(2.0)]) / 2.0
+    return np.clip(normal @ light, 0, 1)
+
+
+def water_on_dem(run_dir, case, resolve, plot_path):
+    """Fraction of the initial water nodes that lie on the DEM's lake (grown by one DEM cell:
+    shoreline nodes sit on the cell edges), and a hillshade plot of both with the dam."""
+    dem_path = resolve(case["terrain"]["dem"])
+    ds = gdal.Open(dem_path)
+    ex, ey = initial_water_nodes(run_dir, case["parts"]["water"]["material"])
+    lake = dem_lake_on_grid(dem_path, ds, float(case["reservoir"]["level"]), case["reservoir"]["seed"],
+                            resolve(case["dam"]["footprint"]))
+    grown = ndimage.binary_dilation(lake, iterations=1)
+    gt = ds.GetGeoTransform()
+    col = ((ex - gt[0]) / gt[1]).astype(int)
+    row = ((ey - gt[3]) / gt[5]).astype(int)
+    ok = (col >= 0) & (col < ds.RasterXSize) & (row >= 0) & (row < ds.RasterYSize)
+    inside = np.zeros(len(ex), bool)
+    inside[ok] = grown[row[ok], col[ok]]
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    z = ds.GetRasterBand(1).ReadAsArray().astype(float)
+    extent = (gt[0], gt[0] + gt[1] * ds.RasterXSize, gt[3] + gt[5] * ds.RasterYSize, gt[3])
+    aoi = case["terrain"]["aoi"]
+    fig, ax = plt.subplots(figsize=(7, 6))
+    ax.imshow(hillshade(z, gt[1]), extent=extent, cmap="gray", vmin=0, vmax=1)
+    ax.contour(np.flipud(lake.astype(float)), levels=[0.5], colors="tab:blue", linewidths=1.0,
+               extent=extent, origin="lower")
+    ax.plot(ex, ey, ".", ms=1.5, color="tab:cyan", label="water nodes at t = 0 (run)")
+    dam_source = ogr.Open(resolve(case["dam"]["footprint"]))
+    dam_feature = dam_source.GetLayer(0).GetNextFeature()
+    ring = np.array(dam_feature.GetGeometryRef().GetGeometryRef(0).GetPoints())
+    ax.plot(ring[:, 0], ring[:, 1], "r-", lw=1.2, label="dam footprint")
+    ax.set(xlim=(aoi[0], aoi[2]), ylim=(aoi[1], aoi[3]), xlabel="E (m, UTM 11N)", ylabel="N (m)",
+           title="Tujunga: DEM hillshade, DEM lake at 760 m (blue line), run's water")
+    ax.legend(fontsize=8, loc="lower right")
+    os.makedirs(os.path.dirname(plot_path), exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(plot_path + ".partial.png", dpi=110)
+    plt.close(fig)
+    os.replace(plot_path + ".partial.png", plot_path)
+    return float(inside.mean()), int(len(ex))
 
 
 def map_checks(run_dir, case, resolve, map_path, overlay):
@@ -165,6 +233,11 @@ def main():
                      "initial lake vs DEM lake (intersection over union)"):
             q.append(vt.at_least(name, None, 1.0, "", "the DEM", why))
 
+    water_plot = os.path.join(run_dir, "out", "validation", "water_on_hillshade.png")
+    share, count = water_on_dem(run_dir, case, resolve, water_plot)
+    q.append(vt.at_least("initial water nodes on the DEM's lake", share, 0.98, "",
+                         "DEM below the level, connected to the seed (grown by 1 cell)", f"{count} water nodes"))
+
     materials = [case["parts"][p]["material"] for p in ("water", "landslide")]
     from_monitors = monitor_volumes(os.path.join(run_dir, "run", "monitors.h5"), materials)
     snaps = snapshot_volumes(run_dir) if len(from_monitors) < len(materials) else {}
@@ -186,7 +259,8 @@ def main():
     vt.write_validation(out_json, "tujunga", os.path.basename(os.path.normpath(run_dir)), q,
                         reference="the inputs (hypothetical event, no observations)",
                         mesh_size_m=case["mesh"]["size"], resources=vt.stage_resources(os.path.join(run_dir, "logs")),
-                        plots=[os.path.relpath(overlay, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
+                        plots=[os.path.relpath(water_plot, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
+                               os.path.relpath(overlay, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
                                os.path.relpath(os.path.join(run_dir, "out", "plots", "map_eta_max.png"),
                                                os.path.join(os.path.dirname(os.path.abspath(out_json)), ".."))])
 

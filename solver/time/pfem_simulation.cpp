@@ -68,17 +68,18 @@ void PfemSimulation<Dim>::prepare_mesh() {
 
 template <int Dim>
 double PfemSimulation<Dim>::limited_dt() const {
-  // Displacement over dt estimated from the velocity and acceleration at the step start.
+  // Displacement over dt estimated from the speed at the step start plus what gravity
+  // adds in one step (the nodal acceleration is too spiky after remeshing to be used).
   const auto& nodes = mesh_.nodes;
+  double gravity = 0.0;
+  for (int d = 0; d < Dim; ++d) gravity += scheme_.settings().gravity[d] * scheme_.settings().gravity[d];
+  gravity = std::sqrt(gravity);
   double dt = std::min(dt_, settings_.dt);
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (nodes.kind[i] != NodeKind::fluid || !(nodes.h[i] > 0.0)) continue;
-    double speed = 0.0, acceleration = 0.0;
-    for (int d = 0; d < Dim; ++d) {
-      speed += nodes.v[i][d] * nodes.v[i][d];
-      acceleration += nodes.a[i][d] * nodes.a[i][d];
-    }
-    const double reach = std::sqrt(speed) + std::sqrt(acceleration) * dt;
+    double speed = 0.0;
+    for (int d = 0; d < Dim; ++d) speed += nodes.v[i][d] * nodes.v[i][d];
+    const double reach = std::sqrt(speed) + gravity * dt;
     if (reach > 0.0) dt = std::min(dt, settings_.cfl * nodes.h[i] / reach);
   }
   return std::max(dt, std::min(settings_.dt_min, settings_.dt));

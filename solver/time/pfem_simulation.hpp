@@ -71,6 +71,12 @@ class PfemSimulation {
   // One accepted step (with its cut-backs). Throws DivergenceError.
   StepReport step();
 
+  // Starts the clock at (time, step), e.g. after a restart from a checkpoint.
+  void set_clock(double time, long step) {
+    time_ = time;
+    step_ = step;
+  }
+
   ParticleMesh<Dim>& mesh() { return mesh_; }
   const ParticleMesh<Dim>& mesh() const { return mesh_; }
   double time() const { return time_; }

@@ -3,6 +3,8 @@
 #include "solver/fem/element_geometry.hpp"
 #include "solver/fem/fluid_element.hpp"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,6 +45,8 @@ struct TwoStepScheme<Dim>::Workspace {
   // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
   bool viscosity_from_this_step = false;
   int viscosity_updates = 0;  // Picard updates of mu_bar in this step
+  double bulk_tangent_length = 1.0;  // L of SchemeSettings::bulk_tangent_length
+  std::vector<linalg::Vector> history_f, history_g;  // Anderson acceleration, newest first
 };
 
 template <int Dim>
@@ -70,6 +74,7 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
     }
   w.local.resize(ne);
   w.on_basal.assign(ne, 0);
+  const bool materials_given = mesh.elements.material.size() == ne;
   mesh.elements.material.resize(ne);
   for (std::size_t e = 0; e < ne; ++e) {
     std::array<int, Dim + 1> node_materials;
@@ -79,13 +84,30 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
       node_materials[a] = nodes.kind[node] == NodeKind::fluid ? nodes.material[node] : -1;
       if (nodes.kind[node] != NodeKind::fluid && is_basal_group(materials_, nodes.group[node])) w.on_basal[e] = 1;
     }
-    int material = element_material(materials_, node_materials);
-    mesh.elements.material[e] = material < 0 ? 0 : material;
+    // The remesher assigns materials (also to the wall wedges it keeps under water, which
+    // have no fluid node to vote); meshes from elsewhere get the same rule here.
+    if (!materials_given) {
+      const int material = element_material(materials_, node_materials);
+      mesh.elements.material[e] = material < 0 ? 0 : material;
+    } else if (mesh.elements.material[e] < 0) {
+      mesh.elements.material[e] = 0;
+    }
   }
   w.constraint.assign(n, Constraint::free);
   for (std::size_t i = 0; i < n; ++i) {
     if (nodes.kind[i] == NodeKind::rigid_noslip) w.constraint[i] = Constraint::fixed;
     if (nodes.kind[i] == NodeKind::rigid_slip) w.constraint[i] = Constraint::normal;
+  }
+
+  w.bulk_tangent_length = settings_.bulk_tangent_length;
+  if (!(w.bulk_tangent_length > 0.0)) {
+    double volume = 0.0;
+    for (const auto& element : mesh.elements.nodes) {
+      std::array<Vec<Dim>, Dim + 1> x;
+      for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(element[a])];
+      volume += std::abs(fem::signed_volume<Dim>(x));
+    }
+    w.bulk_tangent_length = volume > 0.0 ? std::pow(volume, 1.0 / Dim) : 1.0;
   }
 
   const int n_active = static_cast<int>(w.active_nodes.size());
@@ -175,9 +197,10 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
       if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
       element_viscosity_[e] = mu;
     }
-    const double bulk_tangent =
-        std::min(material.bulk_modulus * theta * dt,
-                 settings_.bulk_tangent_factor * material.density * g.size * g.size / (theta * dt));
+    const double k = 1.5707963267948966 / w.bulk_tangent_length;
+    const double tau = fem::stabilization_tau(stabilization_viscosity(materials_, material, mu), g.size, material.density, dt);
+    const double compressibility = (1.0 + tau * material.density / dt) / (material.bulk_modulus * theta * dt);
+    const double bulk_tangent = 1.0 / (compressibility + tau * k * k);
     fem::momentum_element<Dim>(g, L, p_mean, mu, bulk_tangent, Ke, Re);
     w.element_mass[e] = material.density * g.volume / npe;
 
@@ -256,6 +279,23 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
   return all_ok;
 }
 
+// The velocity a node contributes to the continuity equation. Rigid nodes do not move
+// (header), so the volume of their elements changes only through the fluid nodes; a
+// free-slip node's tangential velocity (which the momentum equation needs, to let the
+// fluid slide) must not count as a volume change there, or the pressure sees a
+// divergence that the geometry never has (measured: a spurious -20 kPa suction at the
+// corner of the dam break). So slip nodes give only their normal velocity.
+template <int Dim>
+static Vec<Dim> continuity_velocity(const Nodes<Dim>& nodes, Constraint constraint, std::size_t node) {
+  if (constraint != Constraint::normal) return nodes.v[node];
+  const auto& n = nodes.normal[node];
+  double normal_speed = 0.0;
+  for (int d = 0; d < Dim; ++d) normal_speed += nodes.v[node][d] * n[d];
+  Vec<Dim> v;
+  for (int d = 0; d < Dim; ++d) v[d] = normal_speed * n[d];
+  return v;
+}
+
 template <int Dim>
 bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double dt) {
   auto& w = *work_;
@@ -273,7 +313,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     for (int a = 0; a < npe; ++a) {
       const auto node = static_cast<std::size_t>(element[a]);
       x[a] = nodes.x[node];
-      v[a] = nodes.v[node];
+      v[a] = continuity_velocity(nodes, w.constraint[node], node);
       p_old[a] = nodes.p_old[node];
       p_rate[a] = nodes.p_rate[node];
     }
@@ -371,6 +411,41 @@ void TwoStepScheme<Dim>::update_positions(ParticleMesh<Dim>& mesh, double dt) co
   }
 }
 
+// Anderson acceleration (type II, depth m) of the fixed point v = G(v): with f_k = G(v_k)
+// - v_k and the differences of the last m f's and G's, gamma minimizes |f_k - dF gamma|
+// and v_{k+1} = G(v_k) - dG gamma. Depth 0 is the plain iteration v_{k+1} = G(v_k).
+template <int Dim>
+linalg::Vector TwoStepScheme<Dim>::accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration) {
+  auto& w = *work_;
+  linalg::Vector g = v + f;
+  const int depth = settings_.acceleration_depth;
+  if (depth <= 0) return g;
+  if (iteration == 1) {
+    w.history_f.clear();
+    w.history_g.clear();
+  }
+  linalg::Vector result = g;
+  if (!w.history_f.empty()) {
+    const int m = static_cast<int>(w.history_f.size());
+    Eigen::MatrixXd dF(f.size(), m), dG(f.size(), m);
+    for (int j = 0; j < m; ++j) {
+      dF.col(j) = f - w.history_f[static_cast<std::size_t>(j)];
+      dG.col(j) = g - w.history_g[static_cast<std::size_t>(j)];
+    }
+    Eigen::MatrixXd normal = dF.transpose() * dF;
+    normal.diagonal().array() += 1.0e-12 * std::max(normal.diagonal().maxCoeff(), 1.0e-300);
+    const Eigen::VectorXd gamma = normal.ldlt().solve(dF.transpose() * f);
+    if (gamma.allFinite()) result = g - dG * gamma;
+  }
+  w.history_f.insert(w.history_f.begin(), f);
+  w.history_g.insert(w.history_g.begin(), g);
+  if (static_cast<int>(w.history_f.size()) > depth) {
+    w.history_f.pop_back();
+    w.history_g.pop_back();
+  }
+  return result;
+}
+
 template <int Dim>
 StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt) {
   auto& w = *work_;
@@ -425,12 +500,19 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     stats.momentum_solver_iterations += momentum.iterations;
     stats.momentum_solve_seconds += seconds_since(start);
 
+    // Fixed-point map of the staggered iteration: G(v^k) = v^k + dv. Anderson
+    // acceleration (header) mixes the last few G's into the next iterate.
+    linalg::Vector current(n_active * Dim);
+    for (int k = 0; k < n_active; ++k)
+      for (int d = 0; d < Dim; ++d) current[k * Dim + d] = nodes.v[static_cast<std::size_t>(w.active_nodes[k])][d];
+    const linalg::Vector next = accelerate(current, w.dv, iteration);
     double dv_norm2 = 0.0, v_norm2 = 0.0;
     for (int k = 0; k < n_active; ++k) {
       const auto node = static_cast<std::size_t>(w.active_nodes[k]);
       for (int d = 0; d < Dim; ++d) {
-        nodes.v[node][d] += w.dv[k * Dim + d];
-        dv_norm2 += w.dv[k * Dim + d] * w.dv[k * Dim + d];
+        const double change = next[k * Dim + d] - nodes.v[node][d];
+        nodes.v[node][d] = next[k * Dim + d];
+        dv_norm2 += change * change;
         v_norm2 += nodes.v[node][d] * nodes.v[node][d];
       }
     }
@@ -464,6 +546,12 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     if (stats.velocity_error <= settings_.velocity_tolerance && stats.pressure_error <= settings_.pressure_tolerance) {
       stats.converged = true;
       break;
+    }
+    if (iteration == settings_.max_iterations) {
+      const double loose = settings_.acceptance_factor;
+      stats.converged = stats.velocity_error <= loose * settings_.velocity_tolerance &&
+                        stats.pressure_error <= loose * settings_.pressure_tolerance;
+      stats.loosely_converged = stats.converged;
     }
   }
 

@@ -35,11 +35,32 @@ struct SchemeSettings {
   double velocity_tolerance = 1.0e-4;   // e_v
   double pressure_tolerance = 1.0e-4;   // e_p
   int max_iterations = 10;
-  // Bulk tangent kappa_t = min(kappa theta dt, factor rho h^2 / (theta dt)): the cap keeps
-  // the volumetric stiffness of K comparable to its mass term (K stays well conditioned
-  // for CG); it changes the convergence path of the iteration, not its fixed point.
-  double bulk_tangent_factor = 1.0;
-  linalg::SolverSettings momentum_solver{linalg::SolverKind::cg_jacobi, 1.0e-10, 2000};
+  // After max_iterations a step is still accepted when both errors are below this factor
+  // times their tolerance (flagged loosely_converged); otherwise the driver cuts dt back.
+  // The impulsive start of a dam break from zero pressure converges slowly at any dt
+  // (error factor ~0.7 per iteration, independent of dt: measured), so insisting on the
+  // tolerance there only drives dt to the microseconds without changing the flow.
+  double acceptance_factor = 100.0;
+  // Bulk tangent kappa_t of K (A.2). It stands for the pressure's response to a change
+  // of volume, and the staggered iteration converges only as well as it predicts it: for
+  // a mode of wavenumber k the error factor per iteration is
+  //   f(k) = 1 - (rho/dt + k^2 kappa_eff(k)) / (rho/dt + k^2 kappa_t),
+  //   kappa_eff(k) = 1 / (1/(kappa dt) + tau k^2),  tau ~ dt/rho,
+  // where kappa_eff is what the FIC continuity equation actually does: compressibility
+  // (kappa dt) for long waves, a pressure Poisson equation (rho/(dt k^2)) for short ones.
+  // The paper's kappa dt is right when dt is below the acoustic time of the body; for the
+  // usual PFEM steps (dt >> L/c) it overestimates the response and the iteration stalls
+  // (f -> 1: measured 1.5% error reduction per iteration on a 1 m column, dt = 5 ms),
+  // while a tangent much smaller than kappa_eff makes the long modes diverge (f < -1).
+  // We use kappa_t = kappa_eff(k_L) of the longest mode of the fluid body, k_L = pi/(2 L),
+  // so that its error vanishes in one iteration; shorter modes converge more slowly.
+  // L: bulk_tangent_length, or (fluid volume)^(1/Dim) when 0.
+  double bulk_tangent_length = 0.0;
+  // The remaining slow modes converge monotonically (0 < f < 1: on the 2D dam break
+  // f ~ 0.7 per iteration at any dt), which Anderson acceleration of the velocity
+  // iterates removes: depth = number of previous iterates mixed in (0: plain iteration).
+  int acceleration_depth = 4;
+  linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
 };
 
@@ -48,6 +69,7 @@ struct StepStatistics {
   double velocity_error = 0.0;
   double pressure_error = 0.0;
   bool converged = false;
+  bool loosely_converged = false;      // accepted after max_iterations (acceptance_factor)
   bool finite = true;
   bool inverted_element = false;       // an element turned inside out during the iterations
   int momentum_solver_iterations = 0;  // summed over the nonlinear iterations
@@ -86,6 +108,7 @@ class TwoStepScheme {
   bool assemble_momentum(const ParticleMesh<Dim>& mesh, double dt);
   bool assemble_pressure(const ParticleMesh<Dim>& mesh, double dt);
   void update_positions(ParticleMesh<Dim>& mesh, double dt) const;
+  linalg::Vector accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration);
 
   MaterialTable materials_;
   SchemeSettings<Dim> settings_;

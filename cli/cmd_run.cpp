@@ -45,7 +45,7 @@ formats::Diagnostic problem(const fs::path& file, const std::string& key, const 
 
 // The scheme's columns of monitors.h5 (docs/results-layout.md).
 struct SchemeColumns {
-  std::size_t time, dt, iterations, velocity_error, pressure_error, cutbacks, kinetic, potential, nodes, elements;
+  std::size_t time, dt, iterations, velocity_error, pressure_error, cutbacks, kinetic, potential, max_speed, nodes, elements;
   std::vector<std::size_t> volume;
   std::vector<std::size_t> extent_min, extent_max;  // per axis
 };
@@ -82,6 +82,7 @@ SchemeColumns declare_columns(solver::output::MonitorFile& file, const std::vect
     c.volume.push_back(file.add_column({"volume." + name, volume_unit, "volume of the elements of material " + name}));
   c.kinetic = file.add_column({"kinetic_energy", energy_unit, "kinetic energy of the fluid nodes"});
   c.potential = file.add_column({"potential_energy", energy_unit, "potential energy of the fluid nodes (origin of the frame)"});
+  c.max_speed = file.add_column({"max_speed", "m s-1", "largest speed of the fluid nodes"});
   const char* axes[3] = {"x", "y", "z"};
   for (int d = 0; d < dim; ++d) {
     c.extent_min.push_back(file.add_column({std::string("extent.") + axes[d] + "_min", "m",
@@ -201,6 +202,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
       monitor_file.set(columns.volume[k], r.volume_per_material[k]);
     monitor_file.set(columns.kinetic, r.kinetic_energy);
     monitor_file.set(columns.potential, r.potential_energy);
+    monitor_file.set(columns.max_speed, r.max_speed);
     std::array<double, 3> lo, hi;
     fluid_extent(m, lo, hi);
     for (int d = 0; d < Dim; ++d) {

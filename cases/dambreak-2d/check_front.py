@@ -12,7 +12,6 @@ import argparse
 import csv
 import math
 import os
-import re
 import subprocess
 import sys
 
@@ -23,8 +22,9 @@ DATA = os.path.join(HERE, "..", "..", "data", "experiments", "martin_moyce_1952_
 def column(h5, name):
     text = subprocess.run(["h5dump", "-y", "-w", "0", "-d", "/" + name, h5], check=True, capture_output=True,
                           text=True).stdout
-    body = text[text.index("DATA {") + 6:text.rindex("}")]
-    return [float(v) for v in re.findall(r"[-+0-9.eEnaNinf]+", body) if re.match(r"^[-+]?[0-9.]", v) or "nan" in v]
+    start = text.index("DATA {") + 6  # the dataset's values come before its attributes
+    body = text[start:text.index("}", start)]
+    return [float(v) for v in body.replace(",", " ").split()]
 
 
 def main():

@@ -30,6 +30,7 @@ struct DamBreakSpec {
   double dt = 1.0e-3;
   int threads = 0;
   NodeKind wall_kind = NodeKind::rigid_noslip;  // the tank walls (`wall` of DESIGN)
+  bool manage_nodes = true;   // RemeshSettings::manage_nodes
 };
 
 // The front: the largest x of the fluid nodes that are in an element (spray excluded).
@@ -59,6 +60,7 @@ inline std::vector<FrontSample> run_dambreak_2d(const DamBreakSpec& spec, double
   time.dt = spec.dt;
   time.threads = spec.threads;
   RemeshSettings remesh_settings;
+  remesh_settings.manage_nodes = spec.manage_nodes;
   PfemSimulation<2> simulation(std::move(mesh), water_table(), scheme, time,
                                [remesh_settings](ParticleMesh<2>& m) { remesh<2>(m, remesh_settings); });
   std::vector<FrontSample> samples;

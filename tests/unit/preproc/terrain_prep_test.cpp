@@ -293,3 +293,17 @@ TEST(TerrainPrep, SolverBuildsItsPointCloudFromPrepsMesh) {
   for (auto g : {BoundaryGroup::terrain, BoundaryGroup::basal, BoundaryGroup::dam, BoundaryGroup::wall})
     EXPECT_GT(rigid[g], 0u) << static_cast<int>(g);
 }
+
+TEST(TerrainPrep, DrySlideWithoutReservoirOrDam) {
+  SyntheticTerrain t("dry");
+  t.write();
+  t.config.reservoir.reset();
+  t.config.dam.reset();
+  const auto report = read_json(run_prep(t.config, Overwrite::forbid).report);
+  EXPECT_FALSE(report["volumes"].contains("water"));
+  EXPECT_LT(std::abs(report["volumes"]["landslide"]["relative_difference_percent"].get<double>()), 1.0);
+  const auto msh = slidewave::formats::read_msh(t.dir / "build" / "mesh.msh");
+  EXPECT_FALSE(msh.has_group(3, "water"));
+  EXPECT_TRUE(msh.has_group(3, "landslide"));
+  EXPECT_FALSE(msh.has_group(2, "dam"));
+}

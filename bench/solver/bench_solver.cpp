@@ -4,6 +4,7 @@
 //
 //   bench_solver DIM NODES THREADS STEPS [momentum_solver] [pressure_solver]
 //   e.g. bench_solver 3 50000 2 5 cg_jacobi cholmod
+// BENCH_FACTORIZE_ONCE=1: factorize K once per step (SchemeSettings::refactorize_momentum_every_iteration).
 // Solvers: cg_jacobi, cg_ic, cholmod. Prints one line of figures per step and a summary:
 // seconds per step and per 1000 nodes, nodes per second, nonlinear and CG iterations.
 // Compare configurations as ratios measured in one session (the machine is shared).
@@ -40,6 +41,7 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   scheme.momentum_solver.kind = linalg::solver_kind_from_name(momentum);
   scheme.pressure_solver.kind = linalg::solver_kind_from_name(pressure);
   scheme.momentum_solver.tolerance = scheme.pressure_solver.tolerance = 1e-8;
+  scheme.refactorize_momentum_every_iteration = std::getenv("BENCH_FACTORIZE_ONCE") == nullptr;
   TimeSettings time;
   time.dt = 1.0e-3;
   time.end_time = 1.0;

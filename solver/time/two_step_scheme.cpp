@@ -494,7 +494,9 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
       w.momentum_solver->analyze(w.K);
       w.momentum_analyzed = true;
     }
-    w.momentum_solver->factorize(w.K);
+    // Refactorize K every iteration, or only at the first one of the step (the residual
+    // is always the current one, so the fixed point is the same; see the header).
+    if (iteration == 1 || settings_.refactorize_momentum_every_iteration) w.momentum_solver->factorize(w.K);
     w.dv.setZero();
     const auto momentum = w.momentum_solver->solve(w.R, w.dv);
     stats.momentum_solver_iterations += momentum.iterations;

@@ -60,6 +60,11 @@ struct SchemeSettings {
   // f ~ 0.7 per iteration at any dt), which Anderson acceleration of the velocity
   // iterates removes: depth = number of previous iterates mixed in (0: plain iteration).
   int acceleration_depth = 4;
+  // false: K is factorized once per step and reused by the later iterations (a modified
+  // Newton step: same fixed point, the residual is always current). The numeric
+  // factorization of K dominates a 3D step (bench/solver), so this trades iterations for
+  // factorizations; measured there, not yet the default.
+  bool refactorize_momentum_every_iteration = true;
   linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
 };

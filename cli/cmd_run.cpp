@@ -23,6 +23,7 @@
 #include "postproc/run_setup.hpp"
 #include "solver/materials/material_config.hpp"
 #include "solver/mesh/mesh_from_msh.hpp"
+#include "solver/monitors/envelope_file.hpp"
 #include "solver/monitors/run_monitors.hpp"
 #include "solver/output/monitor_file.hpp"
 #include "solver/output/snapshot.hpp"
@@ -145,6 +146,10 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   }
   spdlog::info("run: {} nodes, {} materials, {}D, from t = {} s", mesh.nodes.size(), materials.materials.size(), Dim,
                start_time);
+  // Lab cases have no DEM: their probes and sections are checked against the mesh.
+  if (!config.terrain)
+    if (auto problems = postproc::check_monitors_in_mesh<Dim>(config, monitor_spec, mesh); !problems.empty())
+      throw formats::InputError(std::move(problems));
 
   // Settings from [solver].
   const auto& s = config.solver;
@@ -184,6 +189,18 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   std::vector<std::size_t> monitor_columns;
   for (const auto& column : monitors.columns())
     monitor_columns.push_back(monitor_file.add_column({column.name, column.units, column.description}));
+  // The map envelopes (3D) start from the initial state: it defines the initial lake, from
+  // which post tells the runup. The msh point cloud has no elements yet: sample a remeshed
+  // copy (its row is not written; the monitor rows are one per step).
+  if (!run_options.restart && monitors.envelopes()) {
+    solver::ParticleMesh<Dim> initial = simulation.mesh();
+    solver::remesh<Dim>(initial, remesh_settings);
+    (void)monitors.sample(initial, start_time);
+  }
+  const fs::path envelopes_path = run_dir / "envelopes.h5";
+  auto write_envelopes = [&] {
+    if (const auto* maps = monitors.envelopes()) solver::monitors::write_envelopes(envelopes_path, *maps);
+  };
 
   const double interval = config.output.snapshot_interval;
   long next_snapshot = interval > 0.0 ? static_cast<long>(std::floor(start_time / interval + 1e-9)) + 1 : 0;
@@ -218,6 +235,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     if (interval > 0.0 && r.time >= next_snapshot * interval - 1e-9 * interval) {
       snapshots.write(m, r.time, r.step);
       monitor_file.flush();
+      write_envelopes();
       next_snapshot = static_cast<long>(std::floor(r.time / interval + 1e-9)) + 1;
     }
     progress.update((r.time - start_time) / span,
@@ -230,6 +248,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   } catch (const solver::DivergenceError& error) {
     progress.finish("diverged");
     monitor_file.flush();
+    write_envelopes();
     solver::output::write_snapshot(checkpoint, simulation.mesh(), simulation.time(), simulation.step_count(),
                                    solver::output::SnapshotContent::full);
     spdlog::error("run: {} (checkpoint of the last good step in {})", error.what(), checkpoint.string());
@@ -237,6 +256,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   }
   progress.finish(fmt::format("t={:.4g} s, {} steps", simulation.time(), simulation.step_count()));
   monitor_file.flush();
+  write_envelopes();
   solver::output::write_snapshot(checkpoint, simulation.mesh(), simulation.time(), simulation.step_count(),
                                  solver::output::SnapshotContent::full);
   spdlog::info("run: done at t = {} s after {} steps; {} snapshots in {}", simulation.time(), simulation.step_count(),

@@ -133,10 +133,14 @@ mon::MonitorSpec make_monitor_spec(const formats::CaseConfig& config, const std:
   spec.wet_threshold = config.output.wet_threshold;
   const double ox = georef ? georef->origin[0] : 0.0, oy = georef ? georef->origin[1] : 0.0;
   for (const auto& p : config.probes) {
-    mon::ProbeSpec probe{p.name, {}, !p.z.has_value()};
-    if (dimension == 3) probe.position = {p.x - ox, p.y - oy, p.z.value_or(0.0)};
-    else probe.position = {p.x - ox, p.z.value_or(0.0), 0.0};  // 2D: (x, elevation)
-    spec.probes.push_back(probe);
+    if (dimension == 3) {
+      spec.probes.push_back({p.name, {p.x - ox, p.y - oy, p.z.value_or(0.0)}, !p.z.has_value()});
+    } else {
+      // 2D: (x, y) is a point of the vertical plane (y up, as in the mesh), and the
+      // vertical through x is a surface gauge: a 2D probe gives both series.
+      spec.probes.push_back({p.name, {p.x - ox, p.y - oy, 0.0}, false});
+      spec.probes.push_back({p.name, {p.x - ox, 0.0, 0.0}, true});
+    }
   }
   std::vector<Diagnostic> problems;
   for (auto& s : resolve_sections(config, georef ? georef->crs_wkt : std::string(), problems)) {

@@ -78,7 +78,7 @@ TEST(PostLabCase, TwoDimensionalRunGivesSeriesPerUnitWidthAndNoMaps) {
   formats::MaterialSection water;
   config.materials = {{"water", water}};
   config.sections = {formats::SectionLine{"gate", {{1.5, 0.0}, {1.5, 1.0}}, std::nullopt, ""}};
-  config.probes = {formats::ProbeSection{"wg1", 0.5, 0.0, std::nullopt}, formats::ProbeSection{"p1", 0.5, 0.0, 0.1}};
+  config.probes = {formats::ProbeSection{"p1", 0.5, 0.1, std::nullopt}};  // 2D: y is up
   const auto spec = make_monitor_spec(config, {"water"}, std::nullopt, 2);
   mon::RunMonitors<2> monitors(spec);
   mon::MonitorTable table({{"time", "s", "simulated time"}});
@@ -99,9 +99,12 @@ TEST(PostLabCase, TwoDimensionalRunGivesSeriesPerUnitWidthAndNoMaps) {
   int nc = -1, var = -1;
   ASSERT_EQ(nc_open((dir / "out" / "probes.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
   ASSERT_EQ(nc_inq_varid(nc, "water_depth", &var), NC_NOERR);
-  std::vector<double> depth(2 * 11);
+  std::vector<double> depth(2 * 11), pressure(2 * 11);
   ASSERT_EQ(nc_get_var_double(nc, var, depth.data()), NC_NOERR);
-  EXPECT_NEAR(depth[11], 0.4, 1e-12);  // station 1 is the gauge (probes first, then gauges)
+  EXPECT_NEAR(depth[11], 0.4, 1e-12);  // a 2D probe is a point probe (station 0) and a gauge (station 1)
+  ASSERT_EQ(nc_inq_varid(nc, "pressure", &var), NC_NOERR);
+  ASSERT_EQ(nc_get_var_double(nc, var, pressure.data()), NC_NOERR);
+  EXPECT_EQ(pressure[0], 0.0);  // the synthetic block carries p = 0 at (0.5, 0.1)
   nc_close(nc);
   ASSERT_EQ(nc_open((dir / "out" / "sections.nc").c_str(), NC_NOWRITE, &nc), NC_NOERR);
   ASSERT_EQ(nc_inq_varid(nc, "water_discharge", &var), NC_NOERR);

@@ -97,6 +97,16 @@ void integrate_polygon(const Polygon& poly, Accumulator& acc) {
   for (const auto& p : poly) acc.max_level = std::fmax(acc.max_level, p.z);
 }
 
+// The velocity that carries volume through the cut. Rigid nodes never move (the scheme keeps
+// wall nodes in place), so a slip wall's tangential velocity moves no mesh volume: counting
+// it would pass more water through a section than the mesh carries beyond it (3.9% on the
+// 2D dam break of tests/unit/monitors/test_solver_run.cpp); their transport velocity is 0.
+template <int Dim>
+Vec<Dim> transport_velocity(const Nodes<Dim>& nodes, std::size_t id) {
+  if (id < nodes.kind.size() && nodes.kind[id] != NodeKind::fluid) return Vec<Dim>{};
+  return nodes.v[id];
+}
+
 MaterialRole role_in(const std::vector<MaterialRole>& roles, std::int32_t material) {
   if (material < 0 || static_cast<std::size_t>(material) >= roles.size()) return MaterialRole::other;
   return roles[static_cast<std::size_t>(material)];
@@ -141,7 +151,7 @@ std::vector<SectionValues> SectionSampler<Dim>::sample_curtains(const ParticleMe
     for (int a = 0; a < 4; ++a) {
       const auto node = static_cast<std::size_t>(mesh.elements.nodes[e][a]);
       x[a] = nodes.x[node];
-      v[a] = nodes.v[node];
+      v[a] = transport_velocity<3>(nodes, node);
       x0 = std::min(x0, x[a][0]); x1 = std::max(x1, x[a][0]);
       y0 = std::min(y0, x[a][1]); y1 = std::max(y1, x[a][1]);
     }
@@ -209,7 +219,8 @@ std::vector<SectionValues> SectionSampler<Dim>::sample_verticals(const ParticleM
           if ((dp >= 0.0) == (dq >= 0.0) || found == 2) continue;
           const double w = dp / (dp - dq);
           y[found] = nodes.x[id[p]][1] + w * (nodes.x[id[q]][1] - nodes.x[id[p]][1]);
-          vx[found] = nodes.v[id[p]][0] + w * (nodes.v[id[q]][0] - nodes.v[id[p]][0]);
+          const double vp = transport_velocity<2>(nodes, id[p])[0], vq = transport_velocity<2>(nodes, id[q])[0];
+          vx[found] = vp + w * (vq - vp);
           ++found;
         }
       }

@@ -37,7 +37,9 @@ validate: out/validation.json
 $(R)/case.toml: case.toml Makefile $(SCRIPTS)/case_variant.py
 	@$(PYTHON) $(SCRIPTS)/case_variant.py case.toml $@ $(VARIANT_$(RES))
 
-$(R)/logs/prep.time: $(R)/case.toml $(INPUTS)
+# The executable is a prerequisite too (when it is a file): results belong to the code that
+# made them, and a new build may change the formats between stages.
+$(R)/logs/prep.time: $(R)/case.toml $(INPUTS) $(wildcard $(SLIDEWAVE))
 	@mkdir -p $(R)/logs
 	$(TIME) $@.partial $(SLIDEWAVE) prep $(SLIDEWAVE_FLAGS) $(R)/case.toml
 	@mv $@.partial $@

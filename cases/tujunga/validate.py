@@ -95,7 +95,7 @@ def initial_wet_on_map(run_dir, map_ds, threshold):
     gt = map_ds.GetGeoTransform()
     if abs(west - gt[0]) > 1e-6 * gt[1] or abs(north - gt[3]) > 1e-6 * gt[1] or h0.shape != (
             map_ds.RasterYSize, map_ds.RasterXSize):
-        raise SystemExit(f"validate.py: envelopes.h5 grid ({west}, {north}, {h0.shape}) is not the map's "
+        raise ValueError(f"envelopes.h5 grid ({west}, {north}, {h0.shape}) is not the map's "
                          f"({gt[0]}, {gt[3]}, {(map_ds.RasterYSize, map_ds.RasterXSize)})")
     return np.nan_to_num(h0, nan=0.0) > threshold
 
@@ -224,11 +224,18 @@ def main():
     map_path = os.path.join(run_dir, "out", "maps", "eta_max.tif")
     envelopes = os.path.join(run_dir, "run", "envelopes.h5")
     overlay = os.path.join(run_dir, "out", "validation", "lake_overlay.png")
+    checked = []
     if os.path.isfile(map_path) and os.path.isfile(envelopes):
-        q += map_checks(run_dir, case, resolve, map_path, overlay)
+        try:
+            checked = map_checks(run_dir, case, resolve, map_path, overlay)
+        except (ValueError, KeyError, RuntimeError) as error:  # unreadable or inconsistent files
+            why = f"map checks could not run: {error}"
     else:
         why = "no out/maps/eta_max.tif" if not os.path.isfile(map_path) else "no run/envelopes.h5"
         why += " (the run wrote no run/envelopes.h5, so post wrote no maps)"
+    if checked:
+        q += checked
+    else:
         for name in ("map CRS is the DEM's (IsSame)", "map cell corners off the DEM's grid",
                      "initial lake vs DEM lake (intersection over union)"):
             q.append(vt.at_least(name, None, 1.0, "", "the DEM", why))

@@ -85,6 +85,9 @@ struct OutputSection {
   double snapshot_interval = 0.1;   // s
   double raster_resolution = 0.0;   // m; 0: the DEM's cell size
   double wet_threshold = 0.01;      // m
+  // s of simulated time between two run/checkpoint.h5; 0: none on the way (a checkpoint is
+  // still written at the end, on SIGINT/SIGTERM and when the run diverges).
+  double checkpoint_interval = 0.0;
 };
 
 struct ProbeSection {

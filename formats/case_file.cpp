@@ -653,6 +653,7 @@ void read_output(Table& top, CaseConfig& config) {
   o.snapshot_interval = table->number("snapshot_interval", o.snapshot_interval, positive);
   o.raster_resolution = table->number("raster_resolution", o.raster_resolution, non_negative);
   o.wet_threshold = table->number("wet_threshold", o.wet_threshold, positive);
+  o.checkpoint_interval = table->number("checkpoint_interval", o.checkpoint_interval, non_negative);
   table->reject_unknown_keys();
 }
 

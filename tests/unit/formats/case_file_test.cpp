@@ -80,6 +80,7 @@ gravity = [0, 0, -9.80665]
 snapshot_interval = 1.0
 raster_resolution = 10
 wet_threshold = 0.05
+checkpoint_interval = 5.0
 
 [[probes]]
 name = "Longarone"
@@ -171,6 +172,7 @@ TEST(CaseFile, EveryValueLandsInItsField) {
   EXPECT_DOUBLE_EQ(c.output.snapshot_interval, 1.0);
   EXPECT_DOUBLE_EQ(c.output.raster_resolution, 10);
   EXPECT_DOUBLE_EQ(c.output.wet_threshold, 0.05);
+  EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 5.0);
 
   ASSERT_EQ(c.probes.size(), 2u);
   EXPECT_EQ(c.probes[0].name, "Longarone");
@@ -226,6 +228,7 @@ end_time = 1
   EXPECT_DOUBLE_EQ(c.output.snapshot_interval, 0.1);
   EXPECT_DOUBLE_EQ(c.output.raster_resolution, 0.0);
   EXPECT_DOUBLE_EQ(c.output.wet_threshold, 0.01);
+  EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.0) << "no periodic checkpoint unless asked";
   EXPECT_TRUE(c.probes.empty());
   EXPECT_TRUE(c.sections.empty());
   EXPECT_TRUE(c.info.description.empty());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "solver/monitors/simplex_geometry.hpp"
 
@@ -23,6 +24,21 @@ EnvelopeAccumulator::EnvelopeAccumulator(OutputGrid grid, std::vector<MaterialRo
   for (auto* map : {&maps_.initial_h, &maps_.slide_h_initial, &maps_.slide_h_final}) map->assign(n, 0.0);
   for (auto* column : {&water_top_, &water_bottom_, &water_speed_, &slide_top_, &slide_bottom_})
     column->assign(n, kUnset);
+}
+
+void EnvelopeAccumulator::restore(const EnvelopeState& state) {
+  const OutputGrid& a = maps_.grid;
+  const OutputGrid& b = state.maps.grid;
+  if (a.nx != b.nx || a.ny != b.ny || a.west != b.west || a.north != b.north || a.cell_size != b.cell_size)
+    throw std::invalid_argument("the saved envelopes are on another output grid than this run's");
+  for (const auto* map : {&state.maps.eta_max, &state.maps.h_max, &state.maps.speed_max, &state.maps.arrival_time,
+                          &state.maps.time_of_h_max, &state.maps.initial_h, &state.maps.slide_h_max,
+                          &state.maps.slide_h_initial, &state.maps.slide_h_final})
+    if (map->size() != a.cell_count()) throw std::invalid_argument("the saved envelopes have maps of the wrong size");
+  const std::vector<double> bed = maps_.grid.bed;  // the run's own bed, not the saved copy
+  maps_ = state.maps;
+  maps_.grid.bed = bed;
+  initial_state_seen_ = state.initial_state_seen;
 }
 
 void EnvelopeAccumulator::accumulate(const ParticleMesh<3>& mesh, double time) {

@@ -40,6 +40,13 @@ struct EnvelopeMaps {
   std::vector<double> slide_h_final;          // slide thickness of the last state: the deposit (m)
 };
 
+// Everything an accumulator carries from one step to the next: what a checkpoint saves so
+// that a restarted run accumulates exactly as an uninterrupted one (solver/checkpoint).
+struct EnvelopeState {
+  EnvelopeMaps maps;
+  bool initial_state_seen = false;
+};
+
 class EnvelopeAccumulator {
  public:
   EnvelopeAccumulator(OutputGrid grid, std::vector<MaterialRole> roles, double wet_threshold);
@@ -49,6 +56,11 @@ class EnvelopeAccumulator {
   void accumulate(const ParticleMesh<3>& mesh, double time);
 
   const EnvelopeMaps& maps() const { return maps_; }
+
+  // Restart: the accumulated state, and back. restore() throws std::invalid_argument when
+  // the state's grid is not this accumulator's (another case, another raster resolution).
+  EnvelopeState state() const { return {maps_, initial_state_seen_}; }
+  void restore(const EnvelopeState& state);
 
  private:
   void sample_columns(const ParticleMesh<3>& mesh);

@@ -35,6 +35,14 @@ class RunMonitors {
   std::vector<double> sample(const ParticleMesh<Dim>& mesh, double time);
   // The envelopes (3D with an output grid), else nullptr.
   const EnvelopeMaps* envelopes() const { return envelopes_ ? &envelopes_->maps() : nullptr; }
+  // Restart (solver/checkpoint): the envelope accumulator's state (none without envelopes),
+  // and back. Probes and sections keep nothing between steps.
+  std::optional<EnvelopeState> envelope_state() const {
+    return envelopes_ ? std::optional<EnvelopeState>(envelopes_->state()) : std::nullopt;
+  }
+  void restore_envelopes(const EnvelopeState& state) {
+    if (envelopes_) envelopes_->restore(state);
+  }
 
  private:
   ProbeSampler<Dim> probes_;

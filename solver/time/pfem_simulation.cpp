@@ -37,6 +37,7 @@ PfemSimulation<Dim>::PfemSimulation(ParticleMesh<Dim> mesh, MaterialTable materi
     : mesh_(std::move(mesh)), scheme_(std::move(materials), scheme), settings_(time), remesher_(std::move(remesher)) {
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
   dt_ = settings_.dt;
+  escaped_volume_.assign(std::max<std::size_t>(scheme_.materials().materials.size(), 1), 0.0);
   ensure_node_fields(mesh_.nodes);
   if (!remesher_) prepare_mesh();
 }
@@ -91,6 +92,8 @@ void PfemSimulation<Dim>::save_step_start() {
   nodes.x_old = nodes.x;
   nodes.v_old = nodes.v;
   nodes.p_old = nodes.p;
+  a_start_ = nodes.a;
+  p_rate_start_ = nodes.p_rate;
 }
 
 template <int Dim>
@@ -99,6 +102,117 @@ void PfemSimulation<Dim>::restore_step_start() {
   nodes.x = nodes.x_old;
   nodes.v = nodes.v_old;
   nodes.p = nodes.p_old;
+  // The scheme updates a and p_rate at the end of every attempt, converged or not: a retry
+  // must start from the history of the step start, not from the failed attempt's.
+  nodes.a = a_start_;
+  nodes.p_rate = p_rate_start_;
+}
+
+namespace {
+
+template <int Dim>
+bool finite(const Vec<Dim>& x) {
+  for (double c : x)
+    if (!std::isfinite(c)) return false;
+  return true;
+}
+
+template <int Dim>
+bool node_finite(const Nodes<Dim>& nodes, std::size_t i) {
+  return finite<Dim>(nodes.x[i]) && finite<Dim>(nodes.v[i]) && std::isfinite(nodes.p[i]) &&
+         finite<Dim>(nodes.a[i]) && std::isfinite(nodes.p_rate[i]);
+}
+
+template <int Dim>
+bool all_nodes_finite(const Nodes<Dim>& nodes) {
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (!node_finite(nodes, i)) return false;
+  return true;
+}
+
+}  // namespace
+
+template <int Dim>
+TimeState PfemSimulation<Dim>::time_state() const {
+  return TimeState{time_, step_, dt_, escaped_nodes_, escaped_volume_};
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::resume(const TimeState& state) {
+  time_ = state.time;
+  step_ = state.step;
+  dt_ = state.dt;
+  escaped_nodes_ = state.escaped_nodes;
+  for (std::size_t m = 0; m < escaped_volume_.size() && m < state.escaped_volume_per_material.size(); ++m)
+    escaped_volume_[m] = state.escaped_volume_per_material[m];
+}
+
+template <int Dim>
+void PfemSimulation<Dim>::set_escape_domain(EscapeDomain<Dim> domain) {
+  escape_ = std::move(domain);
+  escape_resolved_ = false;
+}
+
+// Before the remesh of a step: nodes that the last step carried out of the domain go
+// (escaped_nodes.hpp). Without a remesher the scheme is given the renumbered mesh.
+template <int Dim>
+void PfemSimulation<Dim>::remove_escaped() {
+  if (!escape_resolved_) {
+    resolve_escape_box(mesh_.nodes, escape_);
+    escape_resolved_ = true;
+  }
+  const auto result = remove_escaped_nodes(mesh_, escape_, escaped_volume_.size());
+  if (result.removed == 0) return;
+  escaped_nodes_ += result.removed;
+  for (std::size_t m = 0; m < escaped_volume_.size(); ++m) escaped_volume_[m] += result.volume_per_material[m];
+  if (!remesher_) prepare_mesh();
+}
+
+// Where the failed attempt went wrong: the first node with a non-finite value, else the
+// fastest fluid node (a blow-up shows as a runaway speed before it becomes a NaN).
+template <int Dim>
+DivergenceError PfemSimulation<Dim>::divergence_error(const StepStatistics& stats, double dt, int cutbacks,
+                                                      bool values_finite) const {
+  const auto& nodes = mesh_.nodes;
+  std::size_t worst = nodes.size();
+  double worst_speed = -1.0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (!node_finite(nodes, i)) {
+      worst = i;
+      break;
+    }
+    if (nodes.kind[i] != NodeKind::fluid) continue;
+    double s = 0.0;
+    for (int d = 0; d < Dim; ++d) s += nodes.v[i][d] * nodes.v[i][d];
+    if (s > worst_speed) {
+      worst_speed = s;
+      worst = i;
+    }
+  }
+  std::vector<double> where(Dim, 0.0);
+  std::string material = "none";
+  std::string node_text = "no fluid node";
+  if (worst < nodes.size()) {
+    // A position that blew up says nothing: then the node's position at the step start.
+    const auto& x = finite<Dim>(nodes.x[worst]) ? nodes.x[worst] : nodes.x_old[worst];
+    for (int d = 0; d < Dim; ++d) where[d] = x[d];
+    const auto m = nodes.material[worst];
+    if (nodes.kind[worst] != NodeKind::fluid) material = "rigid wall";
+    else if (m >= 0 && static_cast<std::size_t>(m) < mesh_.material_names.size()) material = mesh_.material_names[m];
+    else if (m >= 0 && static_cast<std::size_t>(m) < scheme_.materials().materials.size())
+      material = scheme_.materials().materials[m].name;
+    node_text = fmt::format("{} node {} ({}) at ({:.6g})", values_finite ? "fastest" : "first non-finite", worst,
+                            material, fmt::join(where, ", "));
+  }
+  const std::string reason = !values_finite            ? "non-finite values (NaN or Inf)"
+                             : stats.inverted_element ? "inverted elements"
+                                                      : fmt::format("no convergence in {} iterations (e_v {:.3g}, e_p {:.3g})",
+                                                                    stats.iterations, stats.velocity_error, stats.pressure_error);
+  return DivergenceError(fmt::format("step diverged at t = {:.6g} s (step {}): {} with dt = {:.3g} s after {} cut-backs "
+                                     "(limits: dt_min = {:.3g} s, {} cut-backs); {}",
+                                     time_, step_ + 1, reason, dt, cutbacks, settings_.dt_min, settings_.max_cutbacks,
+                                     node_text),
+                         time_, where, material);
 }
 
 template <int Dim>
@@ -139,6 +253,7 @@ void PfemSimulation<Dim>::fill_report(StepReport& report) const {
 template <int Dim>
 StepReport PfemSimulation<Dim>::step() {
   StepReport report;
+  remove_escaped();
   if (remesher_) {
     const auto start = std::chrono::steady_clock::now();
     remesher_(mesh_);
@@ -149,34 +264,17 @@ StepReport PfemSimulation<Dim>::step() {
   double dt = limited_dt();
   for (;;) {
     const auto stats = scheme_.solve_step(mesh_, dt);
-    if (stats.finite && stats.converged && !stats.inverted_element) {
+    const bool values_finite = stats.finite && all_nodes_finite(mesh_.nodes);
+    if (values_finite && stats.converged && !stats.inverted_element) {
       report.scheme = stats;
       break;
     }
-    restore_step_start();
-    if (dt * 0.5 < settings_.dt_min) {
-      // Where: the fluid node with the largest speed (or the first non-finite one).
-      std::vector<double> where(Dim, 0.0);
-      double worst = -1.0;
-      for (std::size_t i = 0; i < mesh_.nodes.size(); ++i) {
-        if (mesh_.nodes.kind[i] != NodeKind::fluid) continue;
-        double s = 0.0;
-        for (int d = 0; d < Dim; ++d) s += mesh_.nodes.v[i][d] * mesh_.nodes.v[i][d];
-        if (!std::isfinite(s)) s = 1.0e300;
-        if (s > worst) {
-          worst = s;
-          for (int d = 0; d < Dim; ++d) where[d] = mesh_.nodes.x[i][d];
-        }
-      }
-      const std::string reason = !stats.finite ? "non-finite values"
-                                 : stats.inverted_element ? "inverted elements"
-                                                          : fmt::format("no convergence in {} iterations (e_v {:.3g}, e_p {:.3g})",
-                                                                        stats.iterations, stats.velocity_error, stats.pressure_error);
-      throw DivergenceError(fmt::format("step diverged at t = {:.6g} s: {} with dt = {:.3g} s, already at dt_min = {:.3g} s; "
-                                        "fastest node at ({})",
-                                        time_, reason, dt, settings_.dt_min, fmt::join(where, ", ")),
-                            time_, where);
+    if (dt * 0.5 < settings_.dt_min || report.cutbacks >= settings_.max_cutbacks) {
+      auto error = divergence_error(stats, dt, report.cutbacks, values_finite);
+      restore_step_start();
+      throw error;
     }
+    restore_step_start();
     dt *= 0.5;
     ++report.cutbacks;
   }
@@ -186,6 +284,8 @@ StepReport PfemSimulation<Dim>::step() {
   report.step = step_;
   report.time = time_;
   report.dt = dt;
+  report.escaped_nodes = escaped_nodes_;
+  report.escaped_volume_per_material = escaped_volume_;
   fill_report(report);
   return report;
 }

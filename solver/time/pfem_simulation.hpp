@@ -4,12 +4,23 @@
 // moves more than `cfl` times its local mesh size in one step (a node that crosses its
 // elements tangles the mesh before the next remesh). A step that does not converge,
 // produces NaN or inverts an element is undone and retried with dt/2; after a success dt
-// grows back by `dt_growth` per step. Below dt_min the run stops with DivergenceError,
-// naming the time and the place.
+// grows back by `dt_growth` per step. Below dt_min, or after max_cutbacks retries of one
+// step, the run stops with DivergenceError, naming the time, the worst node's position and
+// its material; the mesh is then back at the start of the failed step (the last good state,
+// after its remesh), for the caller to checkpoint.
+//
+// A step is accepted only if every node value it produced is finite: one NaN in a
+// position would otherwise reach the Delaunay triangulation of the next step.
+//
+// Restart (solver/checkpoint): the state of a run between two steps is the mesh plus
+// TimeState; a simulation built from a checkpointed mesh and resumed with its TimeState
+// continues exactly as the original would have (the scheme keeps nothing else between
+// steps: its matrices and element values are rebuilt from the nodes at every step).
 #pragma once
 
 #include "solver/materials/material.hpp"
 #include "solver/mesh/particle_mesh.hpp"
+#include "solver/time/escaped_nodes.hpp"
 #include "solver/time/two_step_scheme.hpp"
 
 #include <functional>
@@ -25,6 +36,7 @@ struct TimeSettings {
   double dt_min = 1.0e-6;   // s
   double cfl = 0.5;         // max node displacement per step / local mesh size
   double dt_growth = 1.25;  // recovery factor after a cut-back
+  int max_cutbacks = 12;    // retries of one step (each halving dt) before giving up
   int threads = 0;          // OpenMP threads; 0: leave the runtime's default
 };
 
@@ -40,19 +52,34 @@ struct StepReport {
   double kinetic_energy = 0.0;              // J (J/m in 2D)
   double potential_energy = 0.0;            // J, relative to the origin of the frame
   double max_speed = 0.0;                   // m/s over fluid nodes
+  // Nodes removed since t = 0 because they left the domain (escaped_nodes.hpp), and the
+  // volume they carried, by node material (cumulative).
+  std::size_t escaped_nodes = 0;
+  std::vector<double> escaped_volume_per_material;
+};
+
+// What a run is, besides its mesh, between two steps.
+struct TimeState {
+  double time = 0.0;
+  long step = 0;
+  double dt = 0.0;  // the step size after cut-backs and recovery, for the next step
+  std::size_t escaped_nodes = 0;
+  std::vector<double> escaped_volume_per_material;
 };
 
 // A run that cannot continue (dt below dt_min, NaN): what(), time and where.
 class DivergenceError : public std::runtime_error {
  public:
-  DivergenceError(const std::string& message, double time, std::vector<double> where)
-      : std::runtime_error(message), time_(time), where_(std::move(where)) {}
+  DivergenceError(const std::string& message, double time, std::vector<double> where, std::string material = {})
+      : std::runtime_error(message), time_(time), where_(std::move(where)), material_(std::move(material)) {}
   double time() const { return time_; }
   const std::vector<double>& where() const { return where_; }
+  const std::string& material() const { return material_; }  // of the worst node
 
  private:
   double time_;
   std::vector<double> where_;
+  std::string material_;
 };
 
 template <int Dim>
@@ -82,6 +109,13 @@ class PfemSimulation {
   double time() const { return time_; }
   long step_count() const { return step_; }
   const TwoStepScheme<Dim>& scheme() const { return scheme_; }
+  const TimeSettings& settings() const { return settings_; }
+
+  // Restart: the state to save next to the mesh, and to resume from (checkpoint/).
+  TimeState time_state() const;
+  void resume(const TimeState& state);
+  // Where nodes escape (escaped_nodes.hpp); default: the rigid nodes' box plus a margin.
+  void set_escape_domain(EscapeDomain<Dim> domain);
   // Volume (area in 2D) of the elements of each material.
   std::vector<double> volume_per_material() const;
 
@@ -91,6 +125,8 @@ class PfemSimulation {
   void save_step_start();
   void restore_step_start();
   void fill_report(StepReport& report) const;
+  void remove_escaped();
+  DivergenceError divergence_error(const StepStatistics& stats, double dt, int cutbacks, bool values_finite) const;
 
   ParticleMesh<Dim> mesh_;
   TwoStepScheme<Dim> scheme_;
@@ -99,6 +135,13 @@ class PfemSimulation {
   double time_ = 0.0;
   long step_ = 0;
   double dt_ = 0.0;  // current step size (after cut-backs and recovery)
+  // The scheme's history at the step start, restored with x, v, p when a step is retried.
+  std::vector<Vec<Dim>> a_start_;
+  std::vector<double> p_rate_start_;
+  EscapeDomain<Dim> escape_;
+  bool escape_resolved_ = false;
+  std::size_t escaped_nodes_ = 0;
+  std::vector<double> escaped_volume_;
 };
 
 // Sizes every per-node array of the mesh to the node count (zero-filled where new).

@@ -1,0 +1,72 @@
+// Nodes that leave the computational domain.
+//
+// PFEM nodes are material particles: a splash that flies over the end of a flume, water
+// that overtops the AOI's edge, or a particle that tunnels through a coarse terrain in one
+// step keeps flying ballistically forever (no element holds it), far from anything that
+// matters. Left alone it stretches the Delaunay triangulation's bounding box, slows the
+// remesher and sooner or later meets a wall at a speed that breaks the step. Such nodes
+// are removed, and the volume they carried is counted (StepReport::escaped_volume_per_material)
+// so that the volume balance of the run still closes:
+//     volume in elements + escaped volume ~ initial volume.
+//
+// The domain is a box: by default the bounding box of the rigid nodes (the walls, the
+// terrain, the dam: nothing can be held outside them) enlarged by `margin`; a run on real
+// terrain gives the AOI instead. Optionally a node is also escaped when it is below the
+// ground (`below_ground`: the CLI knows the DEM, the solver does not), which catches nodes
+// that went through the terrain between two remeshes.
+//
+// Volume of a node: the nodes carry no volume of their own, so an escaped node counts for
+// the volume per node of a regular lattice of its spacing h: sqrt(3)/2 h^2 in 2D (the
+// triangular lattice), h^3 / sqrt(2) in 3D (the face-centred cubic lattice, whose
+// tetrahedra and octahedra are what Delaunay makes of a well-spread cloud). It is an
+// estimate, exact for a regular mesh, and the only one available for a node that has
+// flown free of its elements.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "solver/mesh/particle_mesh.hpp"
+
+namespace slidewave::solver {
+
+template <int Dim>
+struct EscapeDomain {
+  bool enabled = true;
+  // 0 on every axis: the bounding box of the rigid nodes enlarged by `margin`.
+  Vec<Dim> lower{}, upper{};
+  // Added to the box on every side (m); <= 0: three times the largest rigid-node h.
+  double margin = 0.0;
+  // Optional: true when a point is under the terrain (by more than the caller's tolerance).
+  std::function<bool(const Vec<Dim>&)> below_ground;
+
+  bool has_box() const {
+    for (int d = 0; d < Dim; ++d)
+      if (lower[d] != 0.0 || upper[d] != 0.0) return true;
+    return false;
+  }
+};
+
+struct EscapeResult {
+  std::size_t removed = 0;
+  std::vector<double> volume_per_material;  // m3 (m2 in 2D) removed this time, by node material
+};
+
+// Volume a node of spacing h stands for (see above).
+template <int Dim>
+double lattice_volume_per_node(double h);
+
+// The box of `domain` for `nodes`: the explicit box, or the rigid nodes' enlarged by the margin.
+template <int Dim>
+void resolve_escape_box(const Nodes<Dim>& nodes, EscapeDomain<Dim>& domain);
+
+// Removes the fluid nodes outside the (resolved) box or below the ground, compacting every
+// node array (survivors keep their order) and renumbering elements and boundary faces;
+// elements that held a removed node are dropped, and then the boundary faces are cleared
+// (they index elements) for the caller to rebuild. `material_count` sizes the
+// result's volume vector.
+template <int Dim>
+EscapeResult remove_escaped_nodes(ParticleMesh<Dim>& mesh, const EscapeDomain<Dim>& domain, std::size_t material_count);
+
+}  // namespace slidewave::solver

@@ -6,13 +6,21 @@
 namespace slidewave::solver {
 
 template <int Dim>
-double lattice_volume_per_node(double h) {
-  if constexpr (Dim == 2) return std::sqrt(3.0) / 2.0 * h * h;
-  else return h * h * h / std::sqrt(2.0);
+double lattice_node_volume_factor() {
+  if constexpr (Dim == 2) return std::sqrt(3.0) / 2.0;
+  else return 1.0 / std::sqrt(2.0);
 }
 
 template <int Dim>
-void resolve_escape_box(const Nodes<Dim>& nodes, EscapeDomain<Dim>& domain) {
+void resolve_escape_domain(const ParticleMesh<Dim>& mesh, double fluid_element_volume, EscapeDomain<Dim>& domain) {
+  const auto& nodes = mesh.nodes;
+  if (!(domain.node_volume_factor > 0.0)) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (nodes.kind[i] == NodeKind::fluid) sum += std::pow(nodes.h[i], Dim);
+    domain.node_volume_factor =
+        fluid_element_volume > 0.0 && sum > 0.0 ? fluid_element_volume / sum : lattice_node_volume_factor<Dim>();
+  }
   if (domain.has_box() || !domain.enabled) return;
   Vec<Dim> lower, upper;
   lower.fill(HUGE_VAL);
@@ -85,7 +93,7 @@ EscapeResult remove_escaped_nodes(ParticleMesh<Dim>& mesh, const EscapeDomain<Di
     ++result.removed;
     const auto material = static_cast<std::size_t>(std::max(nodes.material[i], 0));
     result.volume_per_material[std::min(material, result.volume_per_material.size() - 1)] +=
-        lattice_volume_per_node<Dim>(nodes.h[i]);
+        domain.node_volume_factor * std::pow(nodes.h[i], Dim);
   }
   if (result.removed == 0) return result;
 
@@ -120,10 +128,10 @@ EscapeResult remove_escaped_nodes(ParticleMesh<Dim>& mesh, const EscapeDomain<Di
   return result;
 }
 
-template double lattice_volume_per_node<2>(double);
-template double lattice_volume_per_node<3>(double);
-template void resolve_escape_box<2>(const Nodes<2>&, EscapeDomain<2>&);
-template void resolve_escape_box<3>(const Nodes<3>&, EscapeDomain<3>&);
+template double lattice_node_volume_factor<2>();
+template double lattice_node_volume_factor<3>();
+template void resolve_escape_domain<2>(const ParticleMesh<2>&, double, EscapeDomain<2>&);
+template void resolve_escape_domain<3>(const ParticleMesh<3>&, double, EscapeDomain<3>&);
 template EscapeResult remove_escaped_nodes<2>(ParticleMesh<2>&, const EscapeDomain<2>&, std::size_t);
 template EscapeResult remove_escaped_nodes<3>(ParticleMesh<3>&, const EscapeDomain<3>&, std::size_t);
 

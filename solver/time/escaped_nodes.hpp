@@ -15,12 +15,15 @@
 // ground (`below_ground`: the CLI knows the DEM, the solver does not), which catches nodes
 // that went through the terrain between two remeshes.
 //
-// Volume of a node: the nodes carry no volume of their own, so an escaped node counts for
-// the volume per node of a regular lattice of its spacing h: sqrt(3)/2 h^2 in 2D (the
-// triangular lattice), h^3 / sqrt(2) in 3D (the face-centred cubic lattice, whose
-// tetrahedra and octahedra are what Delaunay makes of a well-spread cloud). It is an
-// estimate, exact for a regular mesh, and the only one available for a node that has
-// flown free of its elements.
+// Volume of a node: the nodes carry no volume of their own (an escaped node has usually
+// flown free of its elements long before), so an escaped node counts for c h^Dim, with h its
+// spacing and c calibrated once on the initial mesh: c = (volume of the fluid elements) /
+// (sum over fluid nodes of h^Dim). The initial mesh is the one place where the node cloud
+// and the volume it fills are known together; c then holds for graded meshes (h varies)
+// and for the mesh's own pattern (a square grid split into triangles has c = 1, the
+// triangular lattice sqrt(3)/2). Without elements to calibrate on, c is the regular
+// lattice's: sqrt(3)/2 in 2D, 1/sqrt(2) in 3D (face-centred cubic). Wall layers make the
+// initial c a little low (boundary nodes fill half a cell): an estimate, stated as such.
 #pragma once
 
 #include <cstddef>
@@ -40,6 +43,8 @@ struct EscapeDomain {
   double margin = 0.0;
   // Optional: true when a point is under the terrain (by more than the caller's tolerance).
   std::function<bool(const Vec<Dim>&)> below_ground;
+  // c of the node volume c h^Dim (see above); 0: calibrate on the mesh when resolving.
+  double node_volume_factor = 0.0;
 
   bool has_box() const {
     for (int d = 0; d < Dim; ++d)
@@ -53,13 +58,14 @@ struct EscapeResult {
   std::vector<double> volume_per_material;  // m3 (m2 in 2D) removed this time, by node material
 };
 
-// Volume a node of spacing h stands for (see above).
+// c of the regular lattice (no mesh to calibrate on).
 template <int Dim>
-double lattice_volume_per_node(double h);
+double lattice_node_volume_factor();
 
-// The box of `domain` for `nodes`: the explicit box, or the rigid nodes' enlarged by the margin.
+// The box of `domain` for the mesh: the explicit box, or the rigid nodes' enlarged by the
+// margin; and the node volume factor, calibrated on the mesh's fluid elements if unset.
 template <int Dim>
-void resolve_escape_box(const Nodes<Dim>& nodes, EscapeDomain<Dim>& domain);
+void resolve_escape_domain(const ParticleMesh<Dim>& mesh, double fluid_element_volume, EscapeDomain<Dim>& domain);
 
 // Removes the fluid nodes outside the (resolved) box or below the ground, compacting every
 // node array (survivors keep their order) and renumbering elements and boundary faces;

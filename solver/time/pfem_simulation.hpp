@@ -65,6 +65,9 @@ struct TimeState {
   double dt = 0.0;  // the step size after cut-backs and recovery, for the next step
   std::size_t escaped_nodes = 0;
   std::vector<double> escaped_volume_per_material;
+  // Volume factor of escaped nodes, calibrated on the initial mesh (escaped_nodes.hpp):
+  // a restarted run has lost that mesh, so it carries the factor. 0 before the first step.
+  double node_volume_factor = 0.0;
 };
 
 // A run that cannot continue (dt below dt_min, NaN): what(), time and where.

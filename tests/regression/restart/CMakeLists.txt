@@ -7,3 +7,7 @@ add_executable(test_restart_library test_restart_library.cpp)
 target_include_directories(test_restart_library PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/solver)
 target_link_libraries(test_restart_library PRIVATE slidewave_solver slidewave_warnings GTest::gtest_main)
 gtest_discover_tests(test_restart_library DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(test_interrupt test_interrupt.cpp)
+target_link_libraries(test_interrupt PRIVATE slidewave_cli slidewave_warnings GTest::gtest_main)
+gtest_discover_tests(test_interrupt DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -1,0 +1,25 @@
+// A tiny 2D dam break for the restart tests: a = 0.1 m column, 2a high, in a tank 4a long
+// and 3a high, h = a/4 (about 60 nodes): seconds per run, enough motion for remeshing,
+// node insertion and removal, so that every part of the state has to survive a restart.
+a = 0.1;
+L = 4 * a;
+H = 3 * a;
+h = a / 4;
+Point(1) = {0, 0, 0, h};
+Point(2) = {a, 0, 0, h};
+Point(3) = {a, 2 * a, 0, h};
+Point(4) = {0, 2 * a, 0, h};
+Point(5) = {L, 0, 0, h};
+Point(6) = {L, H, 0, h};
+Point(7) = {0, H, 0, h};
+Line(1) = {1, 2};
+Line(2) = {2, 3};
+Line(3) = {3, 4};
+Line(4) = {4, 1};
+Line(5) = {2, 5};
+Line(6) = {5, 6};
+Line(7) = {7, 4};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+Physical Surface("water") = {1};
+Physical Curve("wall") = {1, 4, 5, 6, 7};

@@ -77,6 +77,7 @@ struct SolverSection {
   double velocity_tolerance = 1.0e-4;
   double pressure_tolerance = 1.0e-4;
   int max_iterations = 10;
+  int max_cutbacks = 12;            // halvings of dt for one step before the run gives up
   int threads = 0;                  // 0: all cores
   std::array<double, 3> gravity{0.0, 0.0, -9.81};  // 2D cases use (0, -9.81)
 };

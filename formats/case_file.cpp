@@ -640,6 +640,7 @@ void read_solver(Table& top, CaseConfig& config, int dimension) {
   s.velocity_tolerance = table->number("velocity_tolerance", s.velocity_tolerance, positive);
   s.pressure_tolerance = table->number("pressure_tolerance", s.pressure_tolerance, positive);
   if (auto x = table->integer("max_iterations", Range{1, HUGE_VAL})) s.max_iterations = *x;
+  if (auto x = table->integer("max_cutbacks", non_negative)) s.max_cutbacks = *x;
   if (auto x = table->integer("threads", non_negative)) s.threads = *x;
   if (auto g = table->numbers("gravity", {static_cast<std::size_t>(dimension)}))
     s.gravity = {(*g)[0], (*g)[1], dimension == 3 ? (*g)[2] : 0.0};

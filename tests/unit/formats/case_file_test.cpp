@@ -73,6 +73,7 @@ alpha = 1.25
 velocity_tolerance = 1e-5
 pressure_tolerance = 2e-5
 max_iterations = 20
+max_cutbacks = 4
 threads = 2
 gravity = [0, 0, -9.80665]
 
@@ -166,6 +167,7 @@ TEST(CaseFile, EveryValueLandsInItsField) {
   EXPECT_DOUBLE_EQ(c.solver.velocity_tolerance, 1e-5);
   EXPECT_DOUBLE_EQ(c.solver.pressure_tolerance, 2e-5);
   EXPECT_EQ(c.solver.max_iterations, 20);
+  EXPECT_EQ(c.solver.max_cutbacks, 4);
   EXPECT_EQ(c.solver.threads, 2);
   EXPECT_EQ(c.solver.gravity, (std::array<double, 3>{0, 0, -9.80665}));
 
@@ -223,6 +225,7 @@ end_time = 1
   EXPECT_DOUBLE_EQ(c.solver.dt, 1e-3);
   EXPECT_DOUBLE_EQ(c.solver.dt_min, 1e-6);
   EXPECT_EQ(c.solver.max_iterations, 10);
+  EXPECT_EQ(c.solver.max_cutbacks, 12);
   EXPECT_EQ(c.solver.threads, 0);
   EXPECT_EQ(c.solver.gravity, (std::array<double, 3>{0, -9.81, 0})) << "2D: gravity along -y";
   EXPECT_DOUBLE_EQ(c.output.snapshot_interval, 0.1);

@@ -1,7 +1,11 @@
 #include "solver/checkpoint/checkpoint.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <array>
 #include <cstring>
@@ -125,9 +129,9 @@ constexpr bool stored_as_bytes = std::is_trivially_copyable_v<T> &&
 // Writes what visit() shows it, feeding the digest with the same bytes the reader will see.
 class Writer {
  public:
-  Writer(const fs::path& path, hid_t fcpl)
+  Writer(const fs::path& path, hid_t fcpl, hid_t fapl)
       : path_(path),
-        file_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, "create " + path.string()),
+        file_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose, "create " + path.string()),
         dcpl_(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create a dataset property list"),
         gcpl_(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "create a group property list") {
     check(H5Pset_obj_track_times(dcpl_, false), "disable dataset timestamps");
@@ -172,8 +176,16 @@ class Writer {
     text("checksum", hex);
     digest_ = ignored;
   }
-  void close() {
-    if (!file_.release()) throw std::runtime_error("HDF5 cannot flush and close " + path_.string());
+  // The finished file's bytes (the file lives in memory: see write_checkpoint), then closed.
+  std::vector<char> image_and_close() {
+    check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush the checkpoint");
+    const ssize_t size = H5Fget_file_image(file_, nullptr, 0);
+    if (size <= 0) throw std::runtime_error("HDF5 cannot size the checkpoint's image");
+    std::vector<char> image(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file_, image.data(), image.size()) != size)
+      throw std::runtime_error("HDF5 cannot copy the checkpoint's image");
+    if (!file_.release()) throw std::runtime_error("HDF5 cannot close the in-memory checkpoint");
+    return image;
   }
 
   template <typename T>
@@ -380,6 +392,28 @@ void check_consistent(const fs::path& path, const Checkpoint<Dim>& state) {
       throw refused(path, "inconsistent checkpoint: monitor columns of different lengths");
 }
 
+// The whole image to `path` with write(2): a full disk (ENOSPC) or a size limit (EFBIG) is
+// reported here, by name, and the caller's AtomicFile then removes the temporary.
+void write_bytes(const fs::path& path, const std::vector<char>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      throw std::runtime_error(fmt::format("write failed after {} of {} bytes: {}", bytes.size() - left, bytes.size(),
+                                           std::strerror(error)));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error(fmt::format("close failed: {}", std::strerror(errno)));
+}
+
 // "N bytes free" for the message of a failed write: the usual cause is a full disk.
 std::string free_space_note(const fs::path& folder) {
   struct statvfs info {};
@@ -394,17 +428,27 @@ template <int Dim>
 void write_checkpoint(const fs::path& path, const Checkpoint<Dim>& state) {
   QuietHdf5Errors quiet;
   try {
-    formats::atomic_write(path, formats::Overwrite::allow, [&](const fs::path& temporary) {
+    // The file is built in memory (HDF5's core driver, no backing store) and written out
+    // with one write loop of ours. Why: when HDF5 itself meets a full disk half-way, its
+    // library state is left damaged (a later close or the exit handler crashes, measured
+    // with a file-size limit); here HDF5 never touches the disk, and a failed write(2) is
+    // an ordinary error with errno.
+    std::vector<char> image;
+    {
       Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "create a file property list");
       check(H5Pset_obj_track_times(fcpl, false), "disable root timestamps");
-      Writer writer(temporary, fcpl);
+      Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access property list");
+      check(H5Pset_fapl_core(fapl, 1 << 20, false), "select the in-memory driver");
+      Writer writer(path, fcpl, fapl);
       writer.text("format", format_name);
       writer.integer("format_version", format_version);
       writer.integer("dimension", Dim);
       visit(writer, state);
       writer.checksum();
-      writer.close();
-    });
+      image = writer.image_and_close();
+    }
+    formats::atomic_write(path, formats::Overwrite::allow,
+                          [&](const fs::path& temporary) { write_bytes(temporary, image); });
   } catch (const formats::InputError&) {
     throw;
   } catch (const std::exception& e) {

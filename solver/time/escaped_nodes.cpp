@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/mesh/geometry.hpp"
+
 namespace slidewave::solver {
 
 template <int Dim>
@@ -96,6 +98,22 @@ EscapeResult remove_escaped_nodes(ParticleMesh<Dim>& mesh, const EscapeDomain<Di
         domain.node_volume_factor * std::pow(nodes.h[i], Dim);
   }
   if (result.removed == 0) return result;
+  // Nodes in elements: their lumped share replaces the c h^Dim estimate (header).
+  std::vector<double> lumped(n, 0.0);
+  for (const auto& element : mesh.elements.nodes) {
+    bool touches = false;
+    for (auto node : element) touches = touches || !keep[static_cast<std::size_t>(node)];
+    if (!touches) continue;
+    std::array<Vec<Dim>, Dim + 1> x;
+    for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(element[a])];
+    const double share = std::abs(simplex_measure<Dim>(x)) / (Dim + 1);
+    for (auto node : element) lumped[static_cast<std::size_t>(node)] += share;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i] || !(lumped[i] > 0.0)) continue;
+    const auto material = std::min(static_cast<std::size_t>(std::max(nodes.material[i], 0)), result.volume_per_material.size() - 1);
+    result.volume_per_material[material] += lumped[i] - domain.node_volume_factor * std::pow(nodes.h[i], Dim);
+  }
 
   std::vector<std::int32_t> new_index(n, -1);
   std::int32_t next = 0;

@@ -15,8 +15,11 @@
 // ground (`below_ground`: the CLI knows the DEM, the solver does not), which catches nodes
 // that went through the terrain between two remeshes.
 //
-// Volume of a node: the nodes carry no volume of their own (an escaped node has usually
-// flown free of its elements long before), so an escaped node counts for c h^Dim, with h its
+// Volume of a node: a node still in elements when it escapes (a blob falling out of the
+// domain) counts for its lumped share of them, sum of V_e / (Dim + 1): summed over all nodes
+// that is exactly the volume of the elements, so what leaves this way is what the volume
+// monitor loses. A node in no element (spray, flying ballistically) has no volume of its
+// own, and counts for c h^Dim, with h its
 // spacing and c calibrated once on the initial mesh: c = (volume of the fluid elements) /
 // (sum over fluid nodes of h^Dim). The initial mesh is the one place where the node cloud
 // and the volume it fills are known together; c then holds for graded meshes (h varies)
@@ -36,7 +39,9 @@ namespace slidewave::solver {
 
 template <int Dim>
 struct EscapeDomain {
-  bool enabled = true;
+  // Off unless asked for: a library caller may well run a fluid that no wall holds (a
+  // column without a tank, to test the scheme). `slidewave run` turns it on.
+  bool enabled = false;
   // 0 on every axis: the bounding box of the rigid nodes enlarged by `margin`.
   Vec<Dim> lower{}, upper{};
   // Added to the box on every side (m); <= 0: three times the largest rigid-node h.

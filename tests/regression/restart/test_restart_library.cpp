@@ -78,6 +78,12 @@ PfemSimulation<2>::Remesher remesher() {
   return [](ParticleMesh<2>& mesh) { remesh(mesh, RemeshSettings{}); };
 }
 
+EscapeDomain<2> escape_on() {
+  EscapeDomain<2> domain;
+  domain.enabled = true;
+  return domain;
+}
+
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
@@ -108,6 +114,7 @@ TEST(Restart, StoppedAndContinuedRunsEndBitForBitLikeTheUninterruptedOne) {
   auto reference_case = dam_break(false);
   PfemSimulation<2> reference(reference_case.mesh, testing::water_table(), reference_case.scheme, reference_case.time,
                               remesher());
+  reference.set_escape_domain(escape_on());
   std::vector<Row> reference_rows;
   reference.run([&](const StepReport& r, const ParticleMesh<2>&) {
     reference_rows.push_back(row_of(r));
@@ -129,6 +136,7 @@ TEST(Restart, StoppedAndContinuedRunsEndBitForBitLikeTheUninterruptedOne) {
     std::vector<Row> rows;
     {
       PfemSimulation<2> first(c.mesh, testing::water_table(), c.scheme, c.time, remesher());
+      first.set_escape_domain(escape_on());
       first.run([&](const StepReport& r, const ParticleMesh<2>&) {
         rows.push_back(row_of(r));
         return r.step < stop;  // "interrupted" between two steps, as the signal flag does
@@ -140,6 +148,7 @@ TEST(Restart, StoppedAndContinuedRunsEndBitForBitLikeTheUninterruptedOne) {
     }  // the first process is gone: only the file remains
     auto state = checkpoint::read_checkpoint<2>(file);
     PfemSimulation<2> second(std::move(state.mesh), testing::water_table(), c.scheme, c.time, remesher());
+    second.set_escape_domain(escape_on());
     second.resume(state.time);
     second.run([&](const StepReport& r, const ParticleMesh<2>&) {
       rows.push_back(row_of(r));
@@ -208,12 +217,15 @@ TEST(EscapedNodes, WaterRunningOffAnOpenFlumeIsRemovedAndCounted) {
   for (std::size_t i = 0; i < c.mesh.nodes.size(); ++i)
     if (c.mesh.nodes.kind[i] == NodeKind::fluid) c.mesh.nodes.v[i] = {2.0, 0.0};
   c.time.end_time = 0.6;
-  std::size_t fluid_at_start = 0;
-  for (auto kind : c.mesh.nodes.kind) fluid_at_start += kind == NodeKind::fluid;
   PfemSimulation<2> simulation(c.mesh, testing::water_table(), c.scheme, c.time, remesher());
+  EscapeDomain<2> domain;
+  domain.enabled = true;
+  simulation.set_escape_domain(domain);
   const double initial = simulation.volume_per_material()[0];
   StepReport last;
-    simulation.run([&](const StepReport& r, const ParticleMesh<2>&) {
+  double remesh_drift = 0.0;  // the element volume's own change before anything escapes
+  simulation.run([&](const StepReport& r, const ParticleMesh<2>&) {
+    if (r.escaped_nodes == 0) remesh_drift = std::max(remesh_drift, std::abs(r.volume_per_material[0] / initial - 1.0));
     last = r;
     return true;
   });
@@ -225,31 +237,20 @@ TEST(EscapedNodes, WaterRunningOffAnOpenFlumeIsRemovedAndCounted) {
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (nodes.kind[i] == NodeKind::fluid && nodes.isolated[i])
       in_flight += simulation.time_state().node_volume_factor * nodes.h[i] * nodes.h[i];
-  const double balance_without_merged = std::abs(in_elements + in_flight + escaped - initial) / initial;
-  std::size_t fluid_at_end = 0;
-  for (auto kind : nodes.kind) fluid_at_end += kind == NodeKind::fluid;
-  // The remesher's node management merges close nodes; their volume is its business (it
-  // removes interior nodes only), counted here like the others to close the balance.
-  const std::size_t merged = fluid_at_start - last.escaped_nodes - fluid_at_end;
-  const double merged_volume = static_cast<double>(merged) * simulation.time_state().node_volume_factor * 0.05 * 0.05;
-  const double balance = std::abs(in_elements + in_flight + escaped + merged_volume - initial) / initial;
-  std::printf("fluid nodes: %zu at the start, %zu escaped, %zu left, %zu merged by the remesher; balance with "
-              "those: %.1f%%\n",
-              fluid_at_start, last.escaped_nodes, fluid_at_end, merged, 100.0 * balance);
+  const double balance = std::abs(in_elements + in_flight + escaped - initial) / initial;
   std::printf("open flume: initial %.5f m2, in elements %.5f m2, in flight %.5f m2, escaped %.5f m2 (%zu nodes, "
-              "%.3f h^2 each), balance error %.1f%%\n",
+              "%.3f h^2 each), balance error %.1f%%; element volume drift before any escape %.1f%%\n",
               initial, in_elements, in_flight, escaped, last.escaped_nodes,
-              simulation.time_state().node_volume_factor, 100.0 * balance_without_merged);
+              simulation.time_state().node_volume_factor, 100.0 * balance, 100.0 * remesh_drift);
   EXPECT_GT(last.escaped_nodes, 0u) << "water must have left the domain";
   EXPECT_GT(escaped, 0.2 * initial);
   // No node is left flying below the floor's box (y >= -margin = -3 h).
   for (std::size_t i = 0; i < simulation.mesh().nodes.size(); ++i)
     EXPECT_GE(simulation.mesh().nodes.x[i][1], -0.15 - 0.2) << "a node fell far below the domain and stayed";
-  // The escaped, flying and merged volumes are estimates (c h^2 per node): the balance
-  // closes to 10% (measured 7.5%: the 3 nodes left hold less than c h^2 each in elements).
-  EXPECT_LT(balance, 0.10);
-  // The escaped volume is the share of the column that left, as counted in nodes.
-  EXPECT_NEAR(escaped / initial, static_cast<double>(last.escaped_nodes) / fluid_at_start, 0.05);
+  // Escaped nodes count for their share of the elements they leave with (flying ones for
+  // c h^2): the balance closes to about what the coarse remesher changes by itself (its
+  // alpha shape on a column four elements wide), plus a margin of 5%.
+  EXPECT_LT(balance, remesh_drift + 0.05);
 }
 
 }  // namespace

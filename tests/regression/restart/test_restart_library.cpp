@@ -70,7 +70,7 @@ Case dam_break(bool open_end, double tank_length = 0.6) {
   c.scheme.max_iterations = 20;
   c.time.threads = 1;  // a tiny mesh: threads would only wait on each other
   c.time.dt = 5.0e-3;
-  c.time.end_time = 0.05;
+  c.time.end_time = 0.15;
   return c;
 }
 
@@ -174,7 +174,8 @@ TEST(Divergence, FarTooLargeDtStopsWithTimePlaceAndMaterialAfterBoundedCutbacks)
   c.time.cfl = 1.0e9;      // no displacement limit to rescue it
   c.time.max_cutbacks = 3;
   c.time.dt_min = 1.0e-9;
-  c.scheme.max_iterations = 4;
+  c.scheme.max_iterations = 1;  // and tolerances no single iteration meets: no dt converges
+  c.scheme.velocity_tolerance = c.scheme.pressure_tolerance = 1.0e-14;
   PfemSimulation<2> simulation(c.mesh, testing::water_table(), c.scheme, c.time, remesher());
   std::string message;
   std::vector<double> where;

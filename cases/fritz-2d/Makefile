@@ -1,22 +1,4 @@
-# fritz-2d: prep -> run with the slidewave executable (SLIDEWAVE=<built executable>).
+# fritz-2d: prep -> run of Fr = 2.8 with water (case.toml) and Fr = 1.7 slide only (case_fr17.toml).
 # Outside CI (minutes to hours); the coarse CI version is named in README.md.
-SLIDEWAVE ?= slidewave
-
-.PHONY: all validate prep run clean
-
-all: run
-
-validate:
-	$(SLIDEWAVE) validate case.toml
-	$(SLIDEWAVE) validate case_fr17.toml
-
-prep:
-	$(SLIDEWAVE) prep case.toml
-	$(SLIDEWAVE) prep case_fr17.toml
-
-run: prep
-	$(SLIDEWAVE) run case.toml
-	$(SLIDEWAVE) run case_fr17.toml
-
-clean:
-	rm -rf build run out
+CASE_FILES := case.toml case_fr17.toml
+include ../lab.mk

@@ -1,22 +1,4 @@
-# sliding-block: prep -> run with the slidewave executable (SLIDEWAVE=<built executable>).
+# sliding-block: prep -> run with basal friction 20 deg (case.toml) and 40 deg (case_basal40.toml).
 # Outside CI (minutes to hours); the coarse CI version is named in README.md.
-SLIDEWAVE ?= slidewave
-
-.PHONY: all validate prep run clean
-
-all: run
-
-validate:
-	$(SLIDEWAVE) validate case.toml
-	$(SLIDEWAVE) validate case_basal40.toml
-
-prep:
-	$(SLIDEWAVE) prep case.toml
-	$(SLIDEWAVE) prep case_basal40.toml
-
-run: prep
-	$(SLIDEWAVE) run case.toml
-	$(SLIDEWAVE) run case_basal40.toml
-
-clean:
-	rm -rf build run out
+CASE_FILES := case.toml case_basal40.toml
+include ../lab.mk

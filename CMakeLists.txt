@@ -9,6 +9,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Rebuilds across several checkouts of the repo share compiled objects when ccache is
+# present (set CCACHE_BASEDIR to the parent of the checkouts); nothing depends on it.
+find_program(SLIDEWAVE_CCACHE ccache)
+if(SLIDEWAVE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SLIDEWAVE_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${SLIDEWAVE_CCACHE})
+endif()
+
 option(SLIDEWAVE_WERROR "Treat warnings as errors" OFF)
 add_library(slidewave_warnings INTERFACE)
 target_compile_options(slidewave_warnings INTERFACE -Wall -Wextra $<$<BOOL:${SLIDEWAVE_WERROR}>:-Werror>)

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "preproc/lab_mesh.hpp"
@@ -54,10 +53,11 @@ PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overw
   } catch (const std::string& gmsh_error) {  // gmsh 4.8 throws its last error message
     throw std::runtime_error("gmsh: " + gmsh_error);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report["time_seconds"] = std::round(seconds * 100.0) / 100.0;
   formats::atomic_write_text(outcome.report, report.dump(2) + "\n", overwrite);
-  outcome.summary = report_summary(report);
+  // The time taken goes to the terminal only: the report must be the same for the same
+  // inputs (DESIGN: deterministic outputs), so that a re-run can be compared byte for byte.
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.summary = report_summary(report) + fmt::format("time           {:.2f} s\n", seconds);
   return outcome;
 }
 

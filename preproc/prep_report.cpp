@@ -66,7 +66,6 @@ std::string report_summary(const nlohmann::ordered_json& report) {
     s += fmt::format("{:<14} {:>9} elements  {:.6g} {}  quality min {:.3f} mean {:.3f}\n", g["name"].get<std::string>(),
                      g["elements"].get<std::size_t>(), g["measure"].get<double>(), g["measure_unit"].get<std::string>(),
                      g["min_quality"].get<double>(), g["mean_quality"].get<double>());
-  if (report.contains("time_seconds")) s += fmt::format("time           {:.2f} s\n", report["time_seconds"].get<double>());
   return s;
 }
 

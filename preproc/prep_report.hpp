@@ -1,5 +1,6 @@
 // build/prep_report.json and its terminal summary: what a user checks before a long run
-// (volumes, element counts and quality, elevation error, CRS, AOI, time).
+// (volumes, element counts and quality, elevation error, CRS, AOI). No time taken: the
+// report is deterministic (the same inputs give the same bytes); prep prints the time.
 #pragma once
 
 #include <nlohmann/json.hpp>

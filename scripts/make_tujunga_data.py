@@ -19,6 +19,9 @@ import sys
 import numpy as np
 from osgeo import gdal, ogr, osr
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from geodata_io import write_geojson, write_geotiff  # noqa: E402
+
 gdal.UseExceptions()
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "tujunga")
@@ -150,23 +153,6 @@ def lake_volume(dem, level, seed, dam_mask):
     return float(((level - dem.z) * lake).sum() * abs(dem.gt[1] * dem.gt[5])), lake
 
 
-def write_geojson(path, features, srs):
-    tmp = path + ".partial.geojson"
-    if os.path.exists(tmp):
-        os.remove(tmp)
-    ds = ogr.GetDriverByName("GeoJSON").CreateDataSource(tmp)
-    layer = ds.CreateLayer(os.path.splitext(os.path.basename(path))[0], srs, features[0][1].GetGeometryType(),
-                           ["COORDINATE_PRECISION=2", "RFC7946=NO"])
-    layer.CreateField(ogr.FieldDefn("name", ogr.OFTString))
-    for name, geometry in features:
-        f = ogr.Feature(layer.GetLayerDefn())
-        f.SetField("name", name)
-        f.SetGeometry(geometry)
-        layer.CreateFeature(f)
-    ds = None
-    os.replace(tmp, path)
-
-
 def main():
     dem = Dem(DEM)
     site = dam_site_utm(dem.srs)
@@ -182,19 +168,10 @@ def main():
     r0 = int((AOI[3] + WINDOW_MARGIN - dem.gt[3]) / dem.gt[5])
     r1 = int((AOI[1] - WINDOW_MARGIN - dem.gt[3]) / dem.gt[5]) + 1
     window = fs[r0:r1, c0:c1]
-    tmp = os.path.join(HERE, "failure_surface.partial.tif")
-    out = gdal.GetDriverByName("GTiff").Create(tmp, window.shape[1], window.shape[0], 1, gdal.GDT_Float32,
-                                               ["COMPRESS=DEFLATE", "PREDICTOR=3", "TILED=YES"])
-    out.SetGeoTransform((dem.gt[0] + c0 * dem.gt[1], dem.gt[1], 0.0, dem.gt[3] + r0 * dem.gt[5], 0.0, dem.gt[5]))
-    out.SetSpatialRef(dem.srs)
-    band = out.GetRasterBand(1)
-    band.WriteArray(window.astype(np.float32))
-    band.SetNoDataValue(-9999.0)
-    band.SetDescription("hypothetical ellipsoidal sliding surface (see README.md)")
-    band.SetUnitType("m")
-    out.SetMetadataItem("SOURCE", "scripts/make_tujunga_data.py from the SRTM DEM")
-    out = None
-    os.replace(tmp, os.path.join(HERE, "failure_surface.tif"))
+    write_geotiff(os.path.join(HERE, "failure_surface.tif"), window,
+                  (dem.gt[0] + c0 * dem.gt[1], dem.gt[1], 0.0, dem.gt[3] + r0 * dem.gt[5], 0.0, dem.gt[5]), dem.srs,
+                  "hypothetical ellipsoidal sliding surface (see README.md)",
+                  "scripts/make_tujunga_data.py from the SRTM DEM")
 
     # Seed: the lowest DEM cell within 300 m of the upstream point.
     E, N = np.meshgrid(dem.e, dem.n)

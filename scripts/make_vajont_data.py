@@ -23,6 +23,9 @@ import sys
 import numpy as np
 from osgeo import gdal, ogr, osr
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from geodata_io import write_geojson, write_geotiff  # noqa: E402
+
 gdal.UseExceptions()
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "vajont")
@@ -133,37 +136,8 @@ def calibrate_seat(x, y, dem):
 
 
 def write_raster(path, array, e_min, n_max, srs, description):
-    driver = gdal.GetDriverByName("GTiff")
-    tmp = path + ".partial.tif"
-    ds = driver.Create(tmp, array.shape[1], array.shape[0], 1, gdal.GDT_Float32,
-                       ["COMPRESS=DEFLATE", "PREDICTOR=3", "TILED=YES"])
-    ds.SetGeoTransform((e_min, CELL, 0.0, n_max, 0.0, -CELL))
-    ds.SetProjection(srs.ExportToWkt())
-    band = ds.GetRasterBand(1)
-    band.WriteArray(array.astype(np.float32))
-    band.SetNoDataValue(-9999.0)
-    band.SetDescription(description)
-    band.SetUnitType("m")
-    ds.SetMetadataItem("SOURCE", "scripts/make_vajont_data.py (reconstruction, see README.md)")
-    ds = None
-    os.replace(tmp, path)
-
-
-def write_geojson(path, features, srs):
-    tmp = path + ".partial.geojson"
-    if os.path.exists(tmp):
-        os.remove(tmp)
-    ds = ogr.GetDriverByName("GeoJSON").CreateDataSource(tmp)
-    layer = ds.CreateLayer(os.path.splitext(os.path.basename(path))[0], srs, features[0][1].GetGeometryType(),
-                           ["COORDINATE_PRECISION=2", "RFC7946=NO"])
-    layer.CreateField(ogr.FieldDefn("name", ogr.OFTString))
-    for name, geometry in features:
-        f = ogr.Feature(layer.GetLayerDefn())
-        f.SetField("name", name)
-        f.SetGeometry(geometry)
-        layer.CreateFeature(f)
-    ds = None
-    os.replace(tmp, path)
+    write_geotiff(path, array, (e_min, CELL, 0.0, n_max, 0.0, -CELL), srs, description,
+                  "scripts/make_vajont_data.py (reconstruction, see README.md)")
 
 
 def dam_footprint(e0, n0):

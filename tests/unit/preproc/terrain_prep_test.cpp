@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "formats/errors.hpp"
@@ -115,14 +116,17 @@ TEST(TerrainPrep, MeshVolumesMatchTheRastersAndGroupsAreNamed) {
   EXPECT_NEAR(zmax, t.dem(t.x0 + 1150.0, t.y0 + 50.0), 2.0) << "highest point: an upstream corner";
 }
 
-TEST(TerrainPrep, SameInputsGiveByteIdenticalMesh) {
+// DESIGN: deterministic outputs. The report too: the time taken is printed, not written.
+TEST(TerrainPrep, SameInputsGiveByteIdenticalOutputs) {
   SyntheticTerrain t("repeat");
   t.write();
-  run_prep(t.config, Overwrite::forbid);
-  const std::string first = read_file(t.dir / "build" / "mesh.msh");
+  const PrepOutcome outcome = run_prep(t.config, Overwrite::forbid);
+  std::map<std::string, std::string> first;
+  for (const char* name : {"mesh.msh", "georef.json", "prep_report.json"}) first[name] = read_file(t.dir / "build" / name);
   run_prep(t.config, Overwrite::allow);
-  EXPECT_EQ(first, read_file(t.dir / "build" / "mesh.msh"));
-  EXPECT_GT(first.size(), 10000u);
+  for (const auto& [name, text] : first) EXPECT_EQ(text, read_file(t.dir / "build" / name)) << name;
+  EXPECT_GT(first["mesh.msh"].size(), 10000u);
+  EXPECT_NE(outcome.summary.find("time "), std::string::npos) << "the time taken is still shown";
 }
 
 TEST(TerrainPrep, FailureSurfaceOnAnotherGridIsResampled) {

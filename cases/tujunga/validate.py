@@ -15,9 +15,19 @@ hypothetical event, so the references are the inputs themselves).
   water on the DEM's lake  the water nodes of the first snapshot, moved back to the CRS with
                            georef.json's origin, on the DEM's lake (grown by one cell): >= 98 %.
                            Works without maps; out/validation/water_on_hillshade.png draws it.
+  runup line on the DEM    out/runup_line.geojson (kind = runup_line), read with OGR and
+                           sampled every half DEM cell (away from the dam, a wall, not terrain):
+                           the share of samples where the DEM reaches the highest water surface
+                           there, i.e. the DEM cells within half a resolution cell (the larger of
+                           the mesh size and the map cell) span eta_max (of the wet map cells in
+                           that box; the lake level where none) within the mesh's RMS elevation
+                           error (prep_report.json): >= 0.8. Shifting the line by one map cell
+                           drops the share (tests/regression/pipeline checks that it fails).
   volume conservation      max |V(t) - V(0)| / V(0) per material over the run (issue 7: 2 %).
 
-Plot: out/validation/lake_overlay.png (DEM lake outline on the initial wet cells).
+Plots: out/validation/lake_overlay.png (DEM lake outline on the initial wet cells),
+out/validation/runup_on_hillshade.png (`gdaldem hillshade` of the DEM, through GDAL's
+DEMProcessing, with the runup line of the GeoJSON and the samples off the DEM in red).
 """
 import glob
 import json
@@ -182,6 +192,113 @@ def water_on_dem(run_dir, case, resolve, plot_path):
     return float(inside.mean()), int(len(ex))
 
 
+def runup_samples(geojson_path, dam_path, step, keep_off):
+    """(x, y) every `step` metres along the runup_line features, farther than keep_off from
+    the dam footprint (the line follows the dam's face there, whose DEM is the old canyon)."""
+    lines_source = ogr.Open(geojson_path)  # kept alive while its features are used
+    dam_source = ogr.Open(dam_path)
+    dam_feature = dam_source.GetLayer(0).GetNextFeature()
+    dam = dam_feature.GetGeometryRef().Clone()
+    points = []
+    for feature in lines_source.GetLayer(0):
+        if feature.GetField("kind") != "runup_line":
+            continue
+        geometry = feature.GetGeometryRef().Clone()
+        geometry.Segmentize(step)
+        parts = [geometry.GetGeometryRef(i) for i in range(geometry.GetGeometryCount())] or [geometry]
+        for part in parts:
+            for x, y, *_ in part.GetPoints():
+                point = ogr.Geometry(ogr.wkbPoint)
+                point.AddPoint_2D(x, y)
+                if dam.Distance(point) > keep_off:
+                    points.append((x, y))
+    return np.array(points, float).reshape(-1, 2)
+
+
+def runup_on_dem(points, dem, dem_gt, eta_max, map_gt, half, level, tolerance):
+    """Per sample: does the DEM within +-half of it span the highest water surface there?
+    The water's reach ends where the terrain rises through the water surface, so on a line
+    drawn in the right place the box holds DEM cells both below and above that surface."""
+    def window(array, gt, x, y):
+        c0, c1 = int((x - half - gt[0]) / gt[1]), int((x + half - gt[0]) / gt[1])
+        r0, r1 = int((y + half - gt[3]) / gt[5]), int((y - half - gt[3]) / gt[5])
+        rows, cols = array.shape
+        return array[max(r0, 0):min(r1 + 1, rows), max(c0, 0):min(c1 + 1, cols)]
+    on_dem = np.zeros(len(points), bool)
+    for k, (x, y) in enumerate(points):
+        z = window(dem, dem_gt, x, y)
+        if z.size == 0 or not np.isfinite(z).any():
+            continue
+        wet = window(eta_max, map_gt, x, y)
+        surface = float(np.nanmax(wet)) if np.isfinite(wet).any() else level
+        on_dem[k] = np.nanmin(z) <= surface + tolerance and np.nanmax(z) >= surface - tolerance
+    return on_dem
+
+
+def read_band(ds):
+    band = ds.GetRasterBand(1)
+    values = band.ReadAsArray().astype(float)
+    if band.GetNoDataValue() is not None:
+        values[values == band.GetNoDataValue()] = np.nan
+    return values
+
+
+def save_runup_plot(path, dem_path, aoi, points, on_dem, dam_path, lines_path):
+    """GDAL's hillshade of the DEM (gdaldem's algorithm), the runup line of the GeoJSON."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    shade = gdal.DEMProcessing("", dem_path, "hillshade", format="MEM", azimuth=315, altitude=45)
+    gt = shade.GetGeoTransform()
+    extent = (gt[0], gt[0] + gt[1] * shade.RasterXSize, gt[3] + gt[5] * shade.RasterYSize, gt[3])
+    fig, ax = plt.subplots(figsize=(8, 6.5))
+    ax.imshow(shade.GetRasterBand(1).ReadAsArray(), cmap="gray", extent=extent, vmin=0, vmax=255)
+    source = ogr.Open(lines_path)
+    for feature in source.GetLayer(0):
+        if feature.GetField("kind") != "runup_line":
+            continue
+        geometry = feature.GetGeometryRef()
+        for part in [geometry.GetGeometryRef(i) for i in range(geometry.GetGeometryCount())] or [geometry]:
+            xy = np.array(part.GetPoints())
+            ax.plot(xy[:, 0], xy[:, 1], "-", color="tab:cyan", lw=1.2)
+    if len(points):
+        ax.plot(points[~on_dem, 0], points[~on_dem, 1], "o", ms=3, color="tab:red",
+                label=f"off the DEM's water line ({int((~on_dem).sum())} of {len(points)} samples)")
+    dam_source = ogr.Open(dam_path)
+    dam_feature = dam_source.GetLayer(0).GetNextFeature()
+    ring = np.array(dam_feature.GetGeometryRef().GetGeometryRef(0).GetPoints())
+    ax.plot(ring[:, 0], ring[:, 1], "y-", lw=1.2, label="dam footprint")
+    ax.plot([], [], "-", color="tab:cyan", label="runup line (out/runup_line.geojson)")
+    ax.set(xlim=(aoi[0], aoi[2]), ylim=(aoi[1], aoi[3]), xlabel="E (m, UTM 11N)", ylabel="N (m)",
+           title="Tujunga: hillshade of the DEM (gdaldem) and the run's runup line")
+    ax.legend(fontsize=8, loc="lower right")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path + ".partial.png", dpi=110)
+    plt.close(fig)
+    os.replace(path + ".partial.png", path)
+
+
+def runup_check(run_dir, case, resolve, map_path, plot_path):
+    """The runup line against the DEM: share of its samples on the DEM's water line."""
+    dem_path = resolve(case["terrain"]["dem"])
+    dem_ds, map_ds = gdal.Open(dem_path), gdal.Open(map_path)
+    dem_gt, map_gt = dem_ds.GetGeoTransform(), map_ds.GetGeoTransform()
+    with open(os.path.join(run_dir, "build", "prep_report.json"), encoding="utf-8") as f:
+        rms = float(json.load(f)["elevation_error"]["rms"])
+    half = 0.5 * max(float(case["mesh"]["size"]), map_gt[1])
+    lines_path = os.path.join(run_dir, "out", "runup_line.geojson")
+    points = runup_samples(lines_path, resolve(case["dam"]["footprint"]), 0.5 * dem_gt[1], 2.0 * half)
+    on_dem = runup_on_dem(points, read_band(dem_ds), dem_gt, read_band(map_ds), map_gt, half,
+                          float(case["reservoir"]["level"]), rms)
+    save_runup_plot(plot_path, dem_path, case["terrain"]["aoi"], points, on_dem, resolve(case["dam"]["footprint"]),
+                    lines_path)
+    share = float(on_dem.mean()) if len(points) else None
+    return vt.at_least("runup line on the DEM (samples where the DEM spans the highest water surface)", share, 0.8, "",
+                       "the DEM", f"{len(points)} samples every {0.5 * dem_gt[1]:g} m, box +-{half:g} m, "
+                       f"tolerance {rms:.2f} m (mesh vs DEM RMS)")
+
+
 def map_checks(run_dir, case, resolve, map_path, overlay):
     q = []
     map_ds = gdal.Open(map_path)
@@ -224,7 +341,7 @@ def main():
     map_path = os.path.join(run_dir, "out", "maps", "eta_max.tif")
     envelopes = os.path.join(run_dir, "run", "envelopes.h5")
     overlay = os.path.join(run_dir, "out", "validation", "lake_overlay.png")
-    checked = []
+    checked, plots = [], []
     if os.path.isfile(map_path) and os.path.isfile(envelopes):
         try:
             checked = map_checks(run_dir, case, resolve, map_path, overlay)
@@ -235,9 +352,17 @@ def main():
         why += " (the run wrote no run/envelopes.h5, so post wrote no maps)"
     if checked:
         q += checked
+        runup_plot = os.path.join(run_dir, "out", "validation", "runup_on_hillshade.png")
+        if os.path.isfile(os.path.join(run_dir, "out", "runup_line.geojson")):
+            q.append(runup_check(run_dir, case, resolve, map_path, runup_plot))
+            plots.append(runup_plot)
+        else:
+            q.append(vt.at_least("runup line on the DEM (samples where the DEM spans the highest water surface)",
+                                 None, 0.8, "", "the DEM", "no out/runup_line.geojson"))
     else:
         for name in ("map CRS is the DEM's (IsSame)", "map cell corners off the DEM's grid",
-                     "initial lake vs DEM lake (intersection over union)"):
+                     "initial lake vs DEM lake (intersection over union)",
+                     "runup line on the DEM (samples where the DEM spans the highest water surface)"):
             q.append(vt.at_least(name, None, 1.0, "", "the DEM", why))
 
     water_plot = os.path.join(run_dir, "out", "validation", "water_on_hillshade.png")
@@ -263,13 +388,13 @@ def main():
         drift = None
     q.append(vt.at_most("volume change of water + rock over the run (max)", drift, 2.0, "%", "conserved (issue 7)"))
 
+    case_root = os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")  # plots relative to the case
     vt.write_validation(out_json, "tujunga", os.path.basename(os.path.normpath(run_dir)), q,
                         reference="the inputs (hypothetical event, no observations)",
                         mesh_size_m=case["mesh"]["size"], resources=vt.stage_resources(os.path.join(run_dir, "logs")),
-                        plots=[os.path.relpath(water_plot, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
-                               os.path.relpath(overlay, os.path.join(os.path.dirname(os.path.abspath(out_json)), "..")),
-                               os.path.relpath(os.path.join(run_dir, "out", "plots", "map_eta_max.png"),
-                                               os.path.join(os.path.dirname(os.path.abspath(out_json)), ".."))])
+                        plots=[os.path.relpath(p, case_root) for p in
+                               [water_plot, overlay, *plots, os.path.join(run_dir, "out", "plots", "map_eta_max.png")]
+                               if os.path.isfile(p)])
 
 
 if __name__ == "__main__":

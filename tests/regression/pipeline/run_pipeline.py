@@ -7,14 +7,22 @@ through prep, run, post and its validate.py, asserting what must hold after any 
   - from cases/tujunga/validate.py: mesh vs raster volumes within 1 %, the run's initial water
     nodes (moved back to the CRS through georef.json) on the DEM's lake, and water + rock
     volume within 2 % over the run;
-  - the monitors reach end_time and the lake gauge reads the reservoir level (760 m) within a
-    quarter of the mesh size after the first step;
-  - a second run with the same inputs writes a byte-identical monitors.h5 (DESIGN).
+  - the maps line up with the DEM: same CRS, cell corners on DEM corners, the initial wet
+    cells on the DEM's lake (validate.py);
+  - the runup line of out/runup_line.geojson lies where the DEM reaches the water surface
+    (validate.py, >= 80 % of its samples), and the same line shifted by one map cell does not
+    (the mean share over the four shifts is below the threshold and each shift scores lower):
+    the check can tell a misplaced line;
+  - the monitors reach end_time and both gauges (at the dam and at the seed) read the
+    reservoir level (760 m) within 1 m after the first step: no wave reaches them in 1 s, the
+    water at rest is compressed by millimetres. (The dam gauge once sat within one element of
+    the dam's face and read 766.5 m: elements joining the lake surface to the crest nodes.)
+  - a second run with the same inputs writes a byte-identical monitors.h5, and a second prep a
+    byte-identical mesh.msh, georef.json and prep_report.json (DESIGN).
 
-Not asserted yet, because this version does not meet them (validate.py reports both):
-the maps of DESIGN (`slidewave run` writes no run/envelopes.h5, so post writes no
-out/maps/), and each material's volume within 2 % (the first remesh moves 3-5 % of the
-volume between water and rock through the rule that gives a mixed element one material).
+Not asserted yet, because this version does not meet it (validate.py reports it): each
+material's volume within 2 % (the first remesh moves 3-10 % of the volume between water and
+rock through the rule that gives a mixed element one material; their sum holds within 2 %).
 
     run_pipeline.py --slidewave EXE --repo SOURCE_DIR --work SCRATCH_DIR
 """
@@ -28,8 +36,13 @@ import sys
 
 import h5py
 
+RUNUP = "runup line on the DEM (samples where the DEM spans the highest water surface)"
 REQUIRED = ["landslide volume, mesh vs raster", "water volume, mesh vs raster",
+            "map CRS is the DEM's (IsSame)", "map cell corners off the DEM's grid",
+            "initial lake vs DEM lake (intersection over union)", RUNUP,
             "initial water nodes on the DEM's lake", "volume change of water + rock over the run (max)"]
+LEVEL = 760.0       # m, the case's reservoir level
+GAUGE_TOLERANCE = 1.0  # m
 END_TIME = 1.0   # s: a few steps, enough to move the slide and sample every monitor
 MESH = 60.0      # m
 OVERRIDES = [f"mesh.size={MESH:g}", f"mesh.part_size.landslide={MESH:g}", f"mesh.part_size.water={MESH:g}",
@@ -42,6 +55,38 @@ def stage(exe, name, case, extra=()):
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:
         sys.exit(f"FAIL: {' '.join(command)} exited {result.returncode}\n{result.stdout}\n{result.stderr}")
+
+
+def check_runup_discriminates(repo, work, case_path):
+    """The runup check of validate.py on the run's line, then on the line moved by one map cell."""
+    sys.path.insert(0, os.path.join(repo, "cases", "tujunga"))
+    import tomllib
+    import numpy as np
+    from osgeo import gdal
+    import validate as tujunga
+    with open(case_path, "rb") as f:
+        case = tomllib.load(f)
+    resolve = lambda p: os.path.normpath(os.path.join(work, p))  # noqa: E731
+    dem_ds, map_ds = gdal.Open(resolve(case["terrain"]["dem"])), gdal.Open(os.path.join(work, "out", "maps", "eta_max.tif"))
+    dem_gt, map_gt = dem_ds.GetGeoTransform(), map_ds.GetGeoTransform()
+    with open(os.path.join(work, "build", "prep_report.json"), encoding="utf-8") as f:
+        rms = json.load(f)["elevation_error"]["rms"]
+    half = 0.5 * max(MESH, map_gt[1])
+    points = tujunga.runup_samples(os.path.join(work, "out", "runup_line.geojson"), resolve(case["dam"]["footprint"]),
+                                   0.5 * dem_gt[1], 2.0 * half)
+    dem, eta = tujunga.read_band(dem_ds), tujunga.read_band(map_ds)
+
+    def share(dx, dy):
+        return float(tujunga.runup_on_dem(points + (dx, dy), dem, dem_gt, eta, map_gt, half, LEVEL, rms).mean())
+    placed = share(0.0, 0.0)
+    cell = map_gt[1]
+    shifted = {(dx, dy): share(dx, dy) for dx, dy in ((cell, 0), (-cell, 0), (0, cell), (0, -cell))}
+    if not placed >= 0.8:
+        sys.exit(f"FAIL: runup line on the DEM for {placed:.2f} of its samples (>= 0.8)")
+    if not (np.mean(list(shifted.values())) < 0.8 and all(v < placed for v in shifted.values())):
+        sys.exit(f"FAIL: the runup check does not tell a line moved by one cell: {placed:.2f} placed, {shifted}")
+    print(f"runup line on the DEM: {placed:.2f} of the samples; moved by one cell: "
+          + ", ".join(f"{v:.2f}" for v in shifted.values()))
 
 
 def main():
@@ -57,6 +102,14 @@ def main():
                     os.path.join(a.repo, "cases", "tujunga", "case.toml"), case, *OVERRIDES], check=True)
 
     stage(a.slidewave, "prep", case)
+    prep_files = ["mesh.msh", "georef.json", "prep_report.json"]
+    for name in prep_files:
+        shutil.copyfile(os.path.join(a.work, "build", name), os.path.join(a.work, name + ".first"))
+    stage(a.slidewave, "prep", case)
+    changed = [n for n in prep_files if not filecmp.cmp(os.path.join(a.work, n + ".first"),
+                                                        os.path.join(a.work, "build", n), shallow=False)]
+    if changed:
+        sys.exit(f"FAIL: a second prep with the same inputs wrote different {changed}")
     stage(a.slidewave, "run", case)
     first = os.path.join(a.work, "monitors.first.h5")
     shutil.copyfile(os.path.join(a.work, "run", "monitors.h5"), first)
@@ -81,18 +134,22 @@ def main():
         sys.exit("FAIL: " + "; ".join(f"{q['quantity']}: ours {q['ours']} ({q['tolerance']}) {q['note']}"
                                       for q in failing))
 
+    check_runup_discriminates(a.repo, a.work, case)
+
     with h5py.File(os.path.join(a.work, "run", "monitors.h5"), "r") as f:
         time = f["time"][()]
-        eta = f["gauge.lake.eta"][()]
+        gauges = {name: f[f"gauge.{name}.eta"][()] for name in ("lake", "dam")}
     if not abs(time[-1] - END_TIME) < 1e-9:
         sys.exit(f"FAIL: monitors end at t = {time[-1]} s, expected {END_TIME}")
-    if not abs(eta[0] - 760.0) <= MESH / 4:
-        sys.exit(f"FAIL: lake gauge at t = {time[0]} s reads {eta[0]} m, the reservoir level is 760 m")
+    for name, eta in gauges.items():
+        if not abs(eta[0] - LEVEL) <= GAUGE_TOLERANCE:
+            sys.exit(f"FAIL: {name} gauge at t = {time[0]} s reads {eta[0]} m, the reservoir level is {LEVEL:g} m")
 
     stage(a.slidewave, "run", case)
     if not filecmp.cmp(first, os.path.join(a.work, "run", "monitors.h5"), shallow=False):
         sys.exit("FAIL: a second run with the same inputs wrote a different monitors.h5")
-    print(f"pipeline: ok ({len(time)} rows, lake gauge {eta[0]:.2f} m at t = {time[0]:g} s)")
+    print(f"pipeline: ok ({len(time)} rows, gauges " + ", ".join(f"{n} {e[0]:.2f} m" for n, e in gauges.items())
+          + f" at t = {time[0]:g} s)")
 
 
 if __name__ == "__main__":

@@ -115,7 +115,9 @@ def case_section(name, outcome):
     for stage in ("prep", "run", "post"):
         r = resources.get(stage)
         if r and r.get("wall_seconds") is not None:
-            facts.append(f"{stage} {r['wall_seconds']:.0f} s wall, {r['peak_memory_mb']:.0f} MB peak")
+            facts.append(f"{stage} {r['wall_seconds']:.0f} s wall, {r['peak_memory_mb']:.0f} MB peak"
+                         + (f", {r['cpu_percent']} % CPU" if r.get("cpu_percent") is not None else "")
+                         + (f" (`{r['command']}`)" if r.get("command") else ""))
     lines += ["; ".join(facts) + f". Reference: {document.get('reference', '')}.", ""]
     lines += ["| quantity | ours | reference | error | tolerance | unit | pass |", "|---|---|---|---|---|---|---|"]
     for q in document["quantities"]:

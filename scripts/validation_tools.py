@@ -61,6 +61,8 @@ def at_most(quantity, ours, hi, unit, reference, note=""):
 
 _WALL = re.compile(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (.*)")
 _RSS = re.compile(r"Maximum resident set size \(kbytes\): (\d+)")
+_COMMAND = re.compile(r'Command being timed: "(.*)"')
+_CPU = re.compile(r"Percent of CPU this job got: (\d+)%")
 
 
 def _seconds(clock):
@@ -69,6 +71,14 @@ def _seconds(clock):
     for p in parts:
         seconds = seconds * 60.0 + p
     return seconds
+
+
+def _portable(command):
+    """The timed command with the executable by its name only (the reports are committed:
+    no machine paths), e.g. `slidewave run --threads 2 demo/case.toml`."""
+    words = command.split()
+    return " ".join([os.path.basename(w) if i == 0 else w for i, w in enumerate(words)
+                     if not (i > 0 and w.startswith("--progress"))])
 
 
 def stage_resources(log_dir, stages=("prep", "run", "post")):
@@ -80,9 +90,11 @@ def stage_resources(log_dir, stages=("prep", "run", "post")):
             continue
         with open(path, encoding="utf-8", errors="replace") as f:
             text = f.read()
-        wall, rss = _WALL.search(text), _RSS.search(text)
+        wall, rss, command, cpu = _WALL.search(text), _RSS.search(text), _COMMAND.search(text), _CPU.search(text)
         resources[stage] = {"wall_seconds": _seconds(wall.group(1)) if wall else None,
-                            "peak_memory_mb": int(rss.group(1)) / 1024.0 if rss else None}
+                            "peak_memory_mb": int(rss.group(1)) / 1024.0 if rss else None,
+                            "cpu_percent": int(cpu.group(1)) if cpu else None,
+                            "command": _portable(command.group(1)) if command else None}
     return resources
 
 
@@ -115,7 +127,9 @@ def format_table(document):
     lines.append(f"{document['case']} ({document['resolution']}): {passed}/{len(document['quantities'])} pass")
     for stage, r in document.get("resources", {}).items():
         if r.get("wall_seconds") is not None:
-            lines.append(f"  {stage}: {r['wall_seconds']:.1f} s wall, {r['peak_memory_mb']:.0f} MB peak memory")
+            lines.append(f"  {stage}: {r['wall_seconds']:.1f} s wall, {r['peak_memory_mb']:.0f} MB peak memory"
+                         + (f", {r['cpu_percent']} % CPU" if r.get("cpu_percent") is not None else "")
+                         + (f" ({r['command']})" if r.get("command") else ""))
     return "\n".join(lines)
 
 

@@ -34,7 +34,8 @@ def takes_part(folder):
     `slidewave validate` only: they are listed as not taking part, not run."""
     with open(os.path.join(folder, "Makefile"), encoding="utf-8") as f:
         text = f.read()
-    return "include ../pipeline.mk" in text or ("validate:" in text and "out/validation.json" in text)
+    return ("include ../pipeline.mk" in text or "include ../lab.mk" in text
+            or ("validate:" in text and "out/validation.json" in text))
 
 
 def cases_with_validate():

@@ -1,6 +1,7 @@
 // Bingham slump on a horizontal bed: a column a = 0.1 m wide and 0.1 m high against the
 // left wall spreads to the right until its yield stress holds it. Tank 0.8 m long, walls
-// 0.2 m high. Physical groups: surface "landslide", curves "wall" (no-slip floor and walls).
+// 0.2 m high. Physical groups: surface "landslide", curves "wall" (no-slip floor, far wall) and
+// "slip" (the left wall: free slip, the symmetry plane of the lubrication solution).
 a = 0.1; b = 0.1; L = 0.8; W = 0.2;
 h = a / 20;
 Point(1) = {0, 0, 0, h};
@@ -20,4 +21,5 @@ Line(7) = {7, 4};
 Curve Loop(1) = {1, 2, 3, 4};
 Plane Surface(1) = {1};
 Physical Surface("landslide") = {1};
-Physical Curve("wall") = {1, 4, 5, 6, 7};
+Physical Curve("wall") = {1, 5, 6};   // no-slip floor and far wall
+Physical Curve("slip") = {4, 7};      // the wall the column leans on: a symmetry plane of the lubrication solution

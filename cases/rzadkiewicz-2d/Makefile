@@ -1,3 +1,14 @@
-# rzadkiewicz-2d: prep -> run of case.toml.
-# Outside CI (minutes to hours); the coarse CI version is named in README.md.
+# rzadkiewicz-2d: one run (case.toml) in RES/slide/; `make validate` writes out/validation.json,
+# the free-surface profiles (out/free_surface_2d.csv) and their plot (README.md). RES=ci is
+# the coarse version the CI test runs (tests/validation/materials), RES=full the paper's mesh.
+RUNS := slide
+CASE_slide := case.toml
+GEO_slide := rzadkiewicz_2d.geo
+RESOLUTIONS := ci medium full
+RES ?= full
+GEO_SED_ci := s|^h = 0.0275; |h = 0.1; |
+GEO_SED_medium := s|^h = 0.0275; |h = 0.05; |
+GEO_SED_full :=
+VARIANT_ci := solver.dt=2.0e-3
+VALIDATE := validate.py
 include ../lab.mk

@@ -93,6 +93,16 @@ struct MaterialTable {
   // stays frozen so that the velocity-pressure iteration converges on a fixed linear
   // operator. 1: mu_bar lagged by one step (from v^n, p^n); large: full Picard.
   int viscosity_update_iterations = 1000;
+  // The pressure of the frictional yield stress (Eq. 10) of an element, from its P1 nodal
+  // pressures: (1 - w) p_mean + w p_max. The element's shear stress is constant and must
+  // carry the weight above the element's lower face, while the mean of its nodal pressures
+  // is the pressure at its centroid: an element with two nodes on a free surface (p ~ 0)
+  // carries about rho g (h/2) sin(theta) on a slope with only rho g (h/3) cos(theta) of
+  // pressure, 1.5 times too little strength, and a cohesionless surface layer flows at any
+  // slope above phi / 1.5 (measured: the top of a 40 deg block on a 35 deg bed flowed at
+  // ~1 m/s). w = 0.5 gives it 2 h/3 of pressure: it holds where the continuum holds. In the
+  // interior (pressure nearly uniform over an element) the choice changes little.
+  double yield_pressure_weight = 0.5;
   // Rigid boundary groups whose elements use basal_friction_angle. DESIGN's `basal` by
   // default; add terrain, dam, ... to give every rigid contact the basal angle.
   std::vector<BoundaryGroup> basal_groups{BoundaryGroup::basal};
@@ -118,6 +128,10 @@ double apparent_viscosity(const Material& material, const ViscosityContext& cont
 // The viscosity used in the stabilization parameter tau (see max_stabilization_viscosity).
 double stabilization_viscosity(const MaterialTable& table, const Material& material, double apparent);
 double stabilization_viscosity(const MaterialTable& table, double apparent);
+
+// The pressure of Eq. 10 for one element from its nodal pressures (see yield_pressure_weight).
+template <std::size_t N>
+double yield_pressure(const MaterialTable& table, const std::array<double, N>& nodal_pressures);
 
 // Under-relaxed Picard update of mu_bar: exp((1-w) ln previous + w ln candidate), w the
 // table's viscosity_relaxation. Returns the candidate when there is no positive previous

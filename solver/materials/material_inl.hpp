@@ -1,6 +1,7 @@
 // Inline part of material.hpp (templates).
 #pragma once
 
+#include <algorithm>
 #include <array>
 
 namespace slidewave::solver {
@@ -20,6 +21,18 @@ int element_material(const MaterialTable& /*table*/, const std::array<int, N>& n
     }
   }
   return best;
+}
+
+template <std::size_t N>
+double yield_pressure(const MaterialTable& table, const std::array<double, N>& nodal_pressures) {
+  double mean = 0.0;
+  double highest = nodal_pressures[0];
+  for (double p : nodal_pressures) {
+    mean += p / static_cast<double>(N);
+    highest = std::max(highest, p);
+  }
+  const double w = table.yield_pressure_weight;
+  return (1.0 - w) * mean + w * highest;
 }
 
 }  // namespace slidewave::solver

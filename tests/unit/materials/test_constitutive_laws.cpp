@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -134,6 +135,25 @@ TEST(Frictional, BasalAngleOnlyOnBasalElementsAndOnlyWhenGiven) {
   // A Bingham material has no friction: the basal flag changes nothing.
   const auto mud = bingham(100.0, 1.0, 1e3);
   EXPECT_DOUBLE_EQ(apparent_viscosity(mud, {0.5, p, true}), apparent_viscosity(mud, {0.5, p, false}));
+}
+
+// The frictional yield pressure of an element (MaterialTable::yield_pressure_weight): a
+// free-surface element of a layer on a slope, two nodes at p = 0 and one at depth h, carries
+// the shear of about h/2 of overburden; the mean of its nodes (h/3) gives it 1.5 times too
+// little strength, the default blend 2h/3. A uniform pressure is returned as it is.
+TEST(YieldPressure, FreeSurfaceElementGetsTwoThirdsOfItsDeepestNode) {
+  MaterialTable table;
+  EXPECT_DOUBLE_EQ(table.yield_pressure_weight, 0.5);
+  const std::array<double, 3> surface{0.0, 0.0, 900.0};
+  EXPECT_NEAR(yield_pressure(table, surface), 600.0, 1e-9);
+  const std::array<double, 4> uniform{250.0, 250.0, 250.0, 250.0};
+  EXPECT_NEAR(yield_pressure(table, uniform), 250.0, 1e-9);
+  table.yield_pressure_weight = 0.0;  // the plain element mean
+  EXPECT_NEAR(yield_pressure(table, surface), 300.0, 1e-9);
+  // In tension the blend stays what it is; Eq. 10 then clamps it at 0 (NoFrictionalStrengthInTension).
+  table.yield_pressure_weight = 0.5;
+  const std::array<double, 3> tension{-300.0, -300.0, -600.0};
+  EXPECT_NEAR(yield_pressure(table, tension), -0.5 * 400.0 - 0.5 * 300.0, 1e-9);
 }
 
 TEST(BasalGroups, DefaultIsTheBasalGroupAndCanBeWidened) {

@@ -1,0 +1,178 @@
+#!/usr/bin/python3
+"""Fritz (2002) granular slide, 2D: measures RES/fr17 and RES/fr28, writes out/validation.json,
+the probe series (out/fritz_probes_<run>.csv) and their plot.
+
+    validate.py RES_DIR OUT_JSON
+
+Frame: the shoreline (0, h) is the origin of x*, measured down the 45 deg ramp; n is the
+height above the ramp. h = 0.3 m still water, slide thickness s = 0.12 m, lengths d = 0.3 m
+(Fr 1.7) and 0.6 m (Fr 2.8); geometry choices in README.md.
+- slide height at a probe on the ramp (P1 x* = -0.4 m, P2 x* = -0.07 m): the highest gravel
+  node within half an element of the probe along the ramp; T = 0 when it first reaches 25% of
+  the initial thickness (paper Fig. 6). Fritz's series are not digitized: the peak height
+  must lie within [25%, 100%] of the initial thickness (the slide thins as it accelerates;
+  it cannot arrive thicker than it started without piling up) and the series is written out.
+- impact: the slide's mean velocity (momentum / mass of its nodes) when its front reaches
+  the shoreline, and the slide Froude number Fr = v_s / sqrt(g h) (paper: 1.7 and 2.8;
+  with our geometry choices Fr is measured, not imposed: within 20% of the paper's).
+- Fr 2.8 subaqueous runout and duration: from impact until the front (largest x of the
+  gravel) moves less than 5% of its peak speed, against Fritz's regression laws (paper
+  Eq. 12) with the run's Fr, area A (2D volume per unit width) and thickness s:
+  x*/h = 3.7 Fr^0.3 (A / h^2)^0.3 and t sqrt(g/h) = 5.2 Fr^-0.2 (A / (h s))^0.3, within 20%
+  (issue 4). Eq. 12 as printed has sqrt(d h^2) and sqrt(d h s) where Fritz's relative
+  volume V_s / (b h^2) and V_s / (b h s) are meant (b the flume width; 2D: A / h^2).
+- wave amplitude at P3 (x = 1.43 m) and P4 (x = 2.43 m): the largest eta - h of the gauges,
+  written as series (t = 0 at impact), compared with Fritz, Hager & Minor (2004)'s near-field
+  maximum a_M / h = 0.25 Fr^1.4 (s/h)^0.8 within 50% (their regression scatters by ~30%;
+  P3 and P4 are at x/h = 4.8 and 8.1, where the wave has begun to spread);
+- gravel and water volumes within 2%.
+RES=ci: h = 4 cm (3 elements through the slide), dt 2 ms, 1.5 s: tolerances 35% on Eq. 12,
+the impact and the amplitudes (70%): the slide's front and the wave crest are one or two
+elements at this size.
+"""
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import lab_tools as lt  # noqa: E402
+
+vt = lt.vt
+DEPTH, THICK = 0.3, 0.12
+ALONG = np.array([np.cos(np.pi / 4), -np.sin(np.pi / 4)])
+NORMAL = np.array([np.sin(np.pi / 4), np.cos(np.pi / 4)])
+SHORE = np.array([0.0, DEPTH])
+RAMP_PROBES = {"P1": -0.4, "P2": -0.07}
+GAUGES = {"P3": 1.43, "P4": 2.43}
+ELEMENT = {"ci": 0.04, "medium": 0.02, "full": 0.01}
+FR_PAPER = {"fr17": 1.7, "fr28": 2.8}
+LENGTH = {"fr17": 0.3, "fr28": 0.6}
+
+
+def ramp_height(snap, x_star, h):
+    sel = snap.material_nodes("gravel")
+    rel = snap.x[sel] - SHORE
+    s, n = rel @ ALONG, rel @ NORMAL
+    near = np.abs(s - x_star) < 0.5 * h + 1e-12
+    return float(n[near].max()) if near.any() else 0.0
+
+
+def impact(snaps):
+    """(time, mean speed, index) when the gravel front first reaches the shoreline x = 0."""
+    for k, s in enumerate(snaps):
+        if s.x[s.material_nodes("gravel"), 0].max() >= 0.0:
+            v = s.node_mean_velocity("gravel")
+            return s.time, float(np.linalg.norm(v)), k
+    return None, None, None
+
+
+def run_quantities(name, folder, res, h, tol, out_dir):
+    snaps = [s for s in lt.snapshots(folder) if s.node_mean_velocity("gravel") is not None]
+    t = np.array([s.time for s in snaps])
+    q, rows, series = [], [], {}
+    for probe, x_star in RAMP_PROBES.items():
+        heights = np.array([ramp_height(s, x_star, h) for s in snaps])
+        series[probe] = heights
+        reached = np.nonzero(heights >= 0.25 * THICK)[0]
+        t0 = t[reached[0]] if reached.size else None
+        above = t[heights >= 0.25 * THICK]
+        note = (f"T = 0 at t = {t0:.3f} s; above 25% for {above[-1] - above[0]:.3f} s" if t0 is not None
+                else "never reached 25% of the initial thickness")
+        q.append(vt.within(f"{name}: peak slide height at {probe} (x* = {x_star} m) / initial thickness",
+                           float(heights.max()) / THICK if reached.size else None, 0.25, 1.0, "1",
+                           "Fritz (2002) via paper Fig. 6-7 (not digitized): thins, arrives", note))
+    t_imp, v_imp, k_imp = impact(snaps)
+    fr = v_imp / np.sqrt(lt.G * DEPTH) if v_imp is not None else None
+    q.append(vt.near(f"{name}: slide Froude number at impact v_s / sqrt(g h)", fr, FR_PAPER[name],
+                     tol * FR_PAPER[name], "1", f"paper Sec. 3.2: {FR_PAPER[name]}",
+                     f"impact at t = {t_imp:.3f} s, v_s = {v_imp:.2f} m/s" if t_imp is not None else "no impact"))
+    mon = lt.monitors(folder)
+    gauges = {}
+    if name == "fr28" and t_imp is not None:
+        front = np.array([s.x[s.material_nodes("gravel"), 0].max() for s in snaps])
+        speed = np.gradient(front, t)
+        after = np.arange(len(t)) >= k_imp
+        peak = float(np.max(speed[after]))
+        stop = [k for k in range(k_imp + 1, len(t)) if speed[k] < 0.05 * peak]
+        area = LENGTH[name] * THICK
+        x_ref = DEPTH * 3.7 * fr ** 0.3 * (area / DEPTH ** 2) ** 0.3
+        t_ref = np.sqrt(DEPTH / lt.G) * 5.2 * fr ** -0.2 * (area / (DEPTH * THICK)) ** 0.3
+        runout = float(front[stop[0]]) if stop else None
+        duration = float(t[stop[0]] - t_imp) if stop else None
+        why = "" if stop else f"the front still moves at the end ({speed[-1]:.2f} m/s, peak {peak:.2f})"
+        q.append(vt.near("fr28: subaqueous runout x* (front from the shoreline when it stops)", runout, x_ref,
+                         tol * x_ref, "m", f"Eq. 12 with the run's Fr: {x_ref:.3f}", why))
+        q.append(vt.near("fr28: subaqueous slide duration (impact to stop)", duration, t_ref, tol * t_ref, "s",
+                         f"Eq. 12 with the run's Fr: {t_ref:.3f}", why))
+        a_ref = DEPTH * 0.25 * fr ** 1.4 * (THICK / DEPTH) ** 0.8
+        for g, x in GAUGES.items():
+            eta = mon.get(f"gauge.{g}.eta")
+            if eta is None:
+                q.append(vt.near(f"fr28: largest wave amplitude at {g}", None, a_ref, 0.5 * a_ref, "m", "", "no gauge column"))
+                continue
+            gauges[g] = eta - DEPTH
+            q.append(vt.near(f"fr28: largest wave amplitude at {g} (x = {x} m)", float(np.nanmax(eta - DEPTH)), a_ref,
+                             (0.7 if res == "ci" else 0.5) * a_ref, "m",
+                             f"Fritz et al. (2004) near field a_M = 0.25 Fr^1.4 (s/h)^0.8 h = {a_ref:.3f}",
+                             f"at t - t_impact = {mon['time'][int(np.nanargmax(eta))] - t_imp:.2f} s"))
+    for m in (["gravel", "water"] if name == "fr28" else ["gravel"]):
+        for item in lt.volume_quantities(mon, [m], {}):
+            item["quantity"] = f"{name}: {item['quantity']}"
+            q.append(item)
+    lt.write_csv(os.path.join(out_dir, f"fritz_probes_{name}.csv"), ["time_s"] + [f"{p}_height_m" for p in series],
+                 [(ti, *(series[p][k] for p in series)) for k, ti in enumerate(t)])
+    if gauges:
+        lt.write_csv(os.path.join(out_dir, "fritz_gauges_fr28.csv"), ["time_since_impact_s"] + [f"{g}_eta_minus_h_m" for g in gauges],
+                     [(ti - t_imp, *(gauges[g][k] for g in gauges)) for k, ti in enumerate(mon["time"])])
+    return q, (t, series, t_imp, mon["time"], gauges)
+
+
+def plot(out_dir, data):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for name, (t, series, t_imp, mt, gauges) in data.items():
+        for probe, hgt in series.items():
+            axes[0 if name == "fr17" else 1].plot(t, hgt, label=f"{probe}")
+        if gauges:
+            for g, eta in gauges.items():
+                axes[2].plot(mt - t_imp, eta, label=g)
+    axes[0].set_title("Fr 1.7: slide height on the ramp", fontsize=9)
+    axes[1].set_title("Fr 2.8: slide height on the ramp", fontsize=9)
+    axes[2].set_title("Fr 2.8: wave amplitude, t = 0 at impact", fontsize=9)
+    for ax in axes[:2]:
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("height above the ramp (m)")
+    axes[2].set_xlabel("t - t_impact (s)")
+    axes[2].set_ylabel("eta - h (m)")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "plots", "fritz_probes.png")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=100)
+    return [os.path.relpath(path, os.path.dirname(os.path.abspath(__file__)))]
+
+
+def main():
+    res_dir, out = sys.argv[1], sys.argv[2]
+    res = lt.resolution_of(res_dir)
+    tol = 0.35 if res == "ci" else 0.20
+    out_dir = os.path.dirname(os.path.abspath(out))
+    q, data, folders = [], {}, []
+    for name in ("fr17", "fr28"):
+        folder = os.path.join(res_dir, name)
+        folders.append(folder)
+        items, data[name] = run_quantities(name, folder, res, ELEMENT.get(res, 0.01), tol, out_dir)
+        q += items
+    vt.write_validation(out, "fritz-2d", res, q, reference="Fritz (2002) via reference paper Sec. 3.2, Eq. 12",
+                        resources=lt.load_resources(folders), plots=plot(out_dir, data))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,31 @@
+# The materials lab cases of issue 4 at their coarse resolution (RES=ci of each case's Makefile):
+# prep -> run -> validate.py through cases/lab.mk, every quantity asserted with the RES=ci
+# tolerances its validate.py states. The full cases: `make -C cases/NAME validate RES=full`.
+find_program(SLIDEWAVE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(SLIDEWAVE_MAKE NAMES make gmake)
+if(NOT SLIDEWAVE_PYTHON3 OR NOT SLIDEWAVE_MAKE)
+  message(STATUS "tests/validation/materials: /usr/bin/python3 or make not found, lab case tests skipped")
+  return()
+endif()
+
+# Known failing, reported by each case's validate.py but not asserted (run_lab_case.py checks
+# they still fail, so a fix shows up): the volume of each material within 2%. A spreading
+# layer gains volume at every remesh (more with more steps: the 2D slump doubles dt and gains
+# less), and mixed water/slide elements move 10-30% of a coarse slide's volume into the slide
+# at the first remesh (remesher's element material rule; issue 4's 2% is the target). The
+# slump's height at the wall follows its volume: +37% of volume, +40% of height at RES=ci.
+set(volume_drift "volume drift over the run")
+set(first_step "volume change of the first step")
+
+function(lab_case name timeout)
+  add_test(NAME validation.materials.${name}
+           COMMAND ${SLIDEWAVE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_lab_case.py
+                   --case ${name} --slidewave $<TARGET_FILE:slidewave> --repo ${PROJECT_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  set_tests_properties(validation.materials.${name} PROPERTIES TIMEOUT ${timeout})
+endfunction()
+
+lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
+lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final height at the wall")
+lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}" "basal40: gravel ${volume_drift}")
+lab_case(rzadkiewicz-2d 600 --known-failing "${volume_drift}" "sand ${first_step}")

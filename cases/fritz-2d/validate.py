@@ -70,7 +70,7 @@ def impact(snaps):
 def run_quantities(name, folder, res, h, tol, out_dir):
     snaps = [s for s in lt.snapshots(folder) if s.node_mean_velocity("gravel") is not None]
     t = np.array([s.time for s in snaps])
-    q, rows, series = [], [], {}
+    q, series = [], {}
     for probe, x_star in RAMP_PROBES.items():
         heights = np.array([ramp_height(s, x_star, h) for s in snaps])
         series[probe] = heights

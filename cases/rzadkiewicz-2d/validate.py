@@ -27,7 +27,6 @@ STILL = 1.6
 PROFILE_TIMES = (0.4, 0.8)
 EDGES = np.arange(0.0, 4.0 + 1e-9, 0.05)
 SAND_AREA = 0.5 * 0.65 * 0.65
-WATER_AREA = 0.5 * (0.0 + 1.6) * 1.6 + (4.0 - 1.6) * 1.6 - SAND_AREA - 0.5 * 0.1 * 0.1 - 0.1 * 0.0  # tank minus slope
 
 
 def water_area():
@@ -84,8 +83,7 @@ def main(dimension=2):
         for ax, t in zip(axes, PROFILE_TIMES):
             ax.plot(centres, profiles[t], "b-", label=f"{tag.upper()} ({res})")
             if theirs is not None:
-                ax.plot(theirs["x_m"], theirs[f"eta_{str(t).replace('.', '')}s_m"] if False else
-                        theirs[theirs.dtype.names[1 + PROFILE_TIMES.index(t)]], "r--",
+                ax.plot(theirs["x_m"], theirs[theirs.dtype.names[1 + PROFILE_TIMES.index(t)]], "r--",
                         label=("3D" if dimension == 2 else "2D") + " (its last run)")
             ax.axhline(STILL, color="grey", lw=0.5)
             ax.set_ylabel("free surface (m)")

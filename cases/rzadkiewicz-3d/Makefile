@@ -1,3 +1,13 @@
-# rzadkiewicz-3d: prep -> run of case.toml.
-# Outside CI (minutes to hours); the coarse CI version is named in README.md.
+# rzadkiewicz-3d: one run (case.toml) in RES/slide/; `make validate` writes out/validation.json,
+# the free-surface profiles (out/free_surface_3d.csv) and their plot next to the 2D case's
+# (README.md). RES=ci is the coarse version (h = 10 cm), full the paper's mesh (h = 2.75 cm).
+RUNS := slide
+CASE_slide := case.toml
+GEO_slide := rzadkiewicz_3d.geo
+RESOLUTIONS := ci full
+RES ?= ci
+GEO_SED_ci := s|^h = 0.0275; |h = 0.1; |
+GEO_SED_full :=
+VARIANT_ci := solver.dt=2.0e-3
+VALIDATE := validate.py
 include ../lab.mk

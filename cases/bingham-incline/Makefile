@@ -11,7 +11,7 @@ RESOLUTIONS := ci full
 RES ?= full
 GEO_SED_ci := s|^h = H / 10;|h = H / 5;|
 GEO_SED_full :=
-VARIANT_ci := solver.end_time=0.6 output.snapshot_interval=0.1
+VARIANT_ci := solver.end_time=1.0 output.snapshot_interval=0.1
 VARIANT_full := output.snapshot_interval=0.1
 VALIDATE := validate.py
 include ../lab.mk

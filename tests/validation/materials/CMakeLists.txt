@@ -29,3 +29,11 @@ lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
 lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final height at the wall")
 lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}" "basal40: gravel ${volume_drift}")
 lab_case(rzadkiewicz-2d 600 --known-failing "${volume_drift}" "sand ${first_step}")
+
+# Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the
+# volumes (gravel +70-90%, water +23% at this size): what depends on the slide's shape under
+# water (runout and duration against Eq. 12, the P3 crest) and on its thickness on the ramp
+# (the Fr 2.8 slide arrives at P1/P2 thicker than it started: it gained volume), and the Fr 1.7
+# impact Froude number (0.92: our release point, 0.61 m up the ramp, is lower than Fritz's).
+lab_case(fritz-2d 900 --known-failing "${volume_drift}" "fr17: slide Froude number" "fr28: peak slide height"
+         "fr28: subaqueous runout" "fr28: subaqueous slide duration" "fr28: largest wave amplitude at P3")

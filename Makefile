@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 BUILD_TYPE ?= Release
 
-.PHONY: all setup configure build test demo bench validate clean
+.PHONY: all setup configure build build-cli test demo bench validate clean
 
 all: build
 
@@ -18,17 +18,25 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The stages need only the executable: `make demo` and `make validate` build that target alone
+# (the whole tree, tests and benchmarks included, is `make build`).
+build-cli: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target slidewave
+
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-demo: build
+demo: build-cli
 	@$(MAKE) --no-print-directory -C cases/demo SLIDEWAVE=$(abspath $(BUILD_DIR))/cli/slidewave
 
 # Every case with a `validate` target (cases/README.md), at its CI or medium resolution
 # (RES=... overrides), aggregated into docs/validation.md (generated, never edited by hand).
-validate: build
+# A resolution its case declares unable to finish here yet is reported "not run" (FORCE=1
+# runs it); a case still running after TIMEOUT seconds (default 3600) is stopped and reported.
+validate: build-cli
 	@/usr/bin/python3 scripts/validation_report.py --slidewave $(abspath $(BUILD_DIR))/cli/slidewave \
-	  $(if $(RES),--res $(RES)) $(foreach c,$(CASES),--case $(c))
+	  $(if $(RES),--res $(RES)) $(foreach c,$(CASES),--case $(c)) $(if $(FORCE),--force) \
+	  $(if $(TIMEOUT),--timeout $(TIMEOUT))
 
 bench: build
 	@$(MAKE) --no-print-directory -C bench BUILD_DIR=$(abspath $(BUILD_DIR))

@@ -5,6 +5,11 @@
 #   VARIANT_<res>    scripts/case_variant.py overrides of ./case.toml for that resolution
 #   INPUTS           the input files of prep (a change re-meshes)
 #   VALIDATE         the case's script: `$(VALIDATE) RES_DIR out/validation.json`
+#   NOT_RUN_<res>    optional: why that resolution cannot finish on the project's machine yet
+#                    (measured figures, one line). `make validate` at the top then reports
+#                    it as "not run" with this reason instead of starting a run it cannot end
+#                    (`make validate FORCE=1` runs it); `make validate` in the case folder
+#                    always runs it.
 #
 # Each resolution lives in its own folder (RES/: case.toml derived from ./case.toml, then
 # build/, run/, out/ of the stages, logs/ with one /usr/bin/time -v log per stage), so the
@@ -23,7 +28,7 @@ $(error RES must be one of: $(RESOLUTIONS) (got '$(RES)'))
 endif
 R := $(RES)
 
-.PHONY: all case prep run post validate clean clean-all
+.PHONY: all case prep run post validate clean clean-all validate-plan
 all: validate
 
 case: $(R)/case.toml
@@ -54,6 +59,12 @@ $(R)/logs/post.time: $(R)/logs/run.time
 
 out/validation.json: $(R)/logs/post.time $(VALIDATE) $(SCRIPTS)/validation_tools.py
 	$(PYTHON) $(VALIDATE) $(R) $@
+
+# For scripts/validation_report.py: the resolution folder, then why it is not run (empty
+# when it is expected to finish).
+validate-plan:
+	@echo '$(R)'
+	@echo '$(NOT_RUN_$(RES))'
 
 clean:
 	rm -rf $(R) out

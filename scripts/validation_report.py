@@ -2,6 +2,7 @@
 """`make validate`: run every case's `validate` target and write docs/validation.md.
 
     validation_report.py [--slidewave EXE] [--res RES] [--case NAME ...] [--no-run]
+                         [--force] [--timeout SECONDS]
 
 A case takes part when its Makefile has a `validate` target (cases/README.md is the
 contract): this script runs `make -C cases/NAME validate SLIDEWAVE=EXE [RES=RES]` (its
@@ -11,6 +12,10 @@ case's plots, copied to docs/validation/. A case whose make fails is reported wi
 its log (build/validation/NAME.log) instead of a table: a stale validation.json from an earlier
 run is never shown as current. --no-run only aggregates the JSON files already there.
 
+A resolution that its case's Makefile declares unable to finish here yet (NOT_RUN_<res>,
+cases/pipeline.mk) is reported as "not run" with that reason, unless --force. A case still
+running after --timeout seconds is stopped and reported with the simulated time it reached.
+
 docs/validation.md is generated: never edit it by hand; re-run `make validate`.
 Exit status 1 when a case did not complete or a quantity failed, after writing the report.
 """
@@ -18,6 +23,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -47,18 +53,52 @@ def cases_with_validate():
     return found, other
 
 
-def run_case(name, slidewave, res):
-    os.makedirs(LOGS, exist_ok=True)
-    command = ["make", "--no-print-directory", "-C", os.path.join(CASES, name), "validate"]
+def make_args(name, slidewave, res):
+    args = ["-C", os.path.join(CASES, name)]
     if slidewave:
-        command.append(f"SLIDEWAVE={slidewave}")
+        args.append(f"SLIDEWAVE={slidewave}")
     if res:
-        command.append(f"RES={res}")
+        args.append(f"RES={res}")
+    return args
+
+
+def validate_plan(name, slidewave, res):
+    """(resolution folder, reason not to run it) from the case's Makefile (cases/pipeline.mk);
+    (None, "") for a case with its own rules."""
+    result = subprocess.run(["make", "-s", "--no-print-directory", *make_args(name, slidewave, res), "validate-plan"],
+                            capture_output=True, text=True)
+    if result.returncode != 0:
+        return None, ""
+    lines = result.stdout.splitlines() + ["", ""]
+    return lines[0].strip() or None, lines[1].strip()
+
+
+def reached_time(name, folder):
+    """Last simulated time in the case's run/monitors.h5 (None when unreadable)."""
+    path = os.path.join(CASES, name, folder or ".", "run", "monitors.h5")
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            return float(f["time"][-1]) if len(f["time"]) else None
+    except (OSError, KeyError, ImportError):
+        return None
+
+
+def run_case(name, slidewave, res, timeout):
+    os.makedirs(LOGS, exist_ok=True)
+    command = ["make", "--no-print-directory", *make_args(name, slidewave, res), "validate"]
     log_path = os.path.join(LOGS, name + ".log")
     started = time.time()
-    print(f"validate: {name}: {' '.join(command[3:])} (log: {os.path.relpath(log_path, ROOT)})", flush=True)
+    print(f"validate: {name}: make {' '.join(command[2:])} (log: {os.path.relpath(log_path, ROOT)})", flush=True)
     with open(log_path, "w", encoding="utf-8") as log:
-        status = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT).returncode
+        # Its own process group, so that a timeout stops make and the stage it runs.
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            status = process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGTERM)
+            process.wait()
+            status = "timeout"
     return status, time.time() - started, log_path, started
 
 
@@ -101,6 +141,8 @@ def copy_plots(name, document):
 
 def case_section(name, outcome):
     lines = [f"## {name}", ""]
+    if "not_run" in outcome:
+        return lines + [f"**Not run** (resolution `{outcome.get('resolution')}`): {outcome['not_run']}", ""]
     document = outcome.get("document")
     if document is None:
         lines += [f"**Did not complete** (`make -C cases/{name} validate` exit {outcome['status']}). "
@@ -138,6 +180,9 @@ def main():
     parser.add_argument("--res", help="resolution passed as RES= (default: each case's own)")
     parser.add_argument("--case", action="append", help="only these cases (repeatable)")
     parser.add_argument("--no-run", action="store_true", help="aggregate existing out/validation.json only")
+    parser.add_argument("--force", action="store_true", help="run resolutions declared unable to finish (NOT_RUN_<res>)")
+    parser.add_argument("--timeout", type=float, default=3600.0,
+                        help="wall seconds after which a case is stopped and reported as not finished (default 3600)")
     args = parser.parse_args()
 
     names, others = (args.case, []) if args.case else cases_with_validate()
@@ -145,9 +190,22 @@ def main():
     for name in names:
         json_path = os.path.join(CASES, name, "out", "validation.json")
         outcome = {"status": 0, "log": os.path.join(LOGS, name + ".log"), "tail": []}
+        folder, reason = validate_plan(name, args.slidewave, args.res)
+        if reason and not args.force and not args.no_run:
+            outcome["not_run"] = reason
+            outcome["resolution"] = folder
+            outcomes[name] = outcome
+            print(f"validate: {name}: not run ({folder}): {reason}", flush=True)
+            continue
         started = 0.0
         if not args.no_run:
-            outcome["status"], _, outcome["log"], started = run_case(name, args.slidewave, args.res)
+            outcome["status"], _, outcome["log"], started = run_case(name, args.slidewave, args.res, args.timeout)
+        if outcome["status"] == "timeout":
+            outcome["not_run"] = (f"stopped after {args.timeout:g} s of wall time (limit --timeout), at t = "
+                                  f"{reached_time(name, folder) or 0:g} s of the event")
+            outcome["resolution"] = folder
+            outcomes[name] = outcome
+            continue
         fresh = os.path.isfile(json_path) and os.path.getmtime(json_path) >= started - 1.0
         if outcome["status"] == 0 and fresh:
             with open(json_path, encoding="utf-8") as f:
@@ -173,6 +231,10 @@ def main():
     all_good = True
     for name, outcome in outcomes.items():
         document = outcome.get("document")
+        if "not_run" in outcome:
+            all_good = False
+            lines.append(f"| {name} | {outcome.get('resolution') or '--'} | not run | -- | -- |")
+            continue
         if document is None:
             all_good = False
             lines.append(f"| {name} | -- | did not complete | -- | -- |")

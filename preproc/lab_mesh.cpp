@@ -38,7 +38,7 @@ void require_named_part_groups(const std::filesystem::path& geo, int dimension) 
 }  // namespace
 
 MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension, const std::filesystem::path& msh,
-                             formats::Overwrite overwrite) {
+                             formats::Overwrite overwrite, double size) {
   if (dimension != 2 && dimension != 3)
     throw InputError(Diagnostic{geo, 0, "geometry.dimension", fmt::format("must be 2 or 3 (got {})", dimension)});
   if (!std::filesystem::is_regular_file(geo))
@@ -59,6 +59,10 @@ MeshStatistics mesh_geo_file(const std::filesystem::path& geo, int dimension, co
   }
   require_named_part_groups(geo, dimension);
 
+  if (size > 0.0) {
+    gmsh::option::setNumber("Mesh.MeshSizeMin", size);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+  }
   gmsh::model::mesh::generate(dimension);
   // Linear simplices only: the solver is P1-P1.
   gmsh::model::mesh::setOrder(1);

@@ -45,7 +45,8 @@ PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overw
   nlohmann::ordered_json report;
   try {
     if (config.geometry) {
-      const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh, overwrite);
+      const MeshStatistics stats = mesh_geo_file(config.geometry->geo, config.geometry->dimension, outcome.mesh, overwrite,
+                                                   config.mesh.size);
       report = lab_report_json(config, stats);
     } else {
       report = prepare_terrain_mesh(config, outcome.mesh, georef, overwrite);

@@ -1,33 +1,24 @@
-# Martin & Moyce dam break in 2D: `make` meshes, runs and checks the surge front (README.md).
-# SLIDEWAVE: the slidewave executable (default: the one built in the repository's build/).
-SLIDEWAVE ?= ../../build/cli/slidewave
-THREADS ?= 2
+# Martin & Moyce (1952) dam break in 2D (README.md): prep -> run -> post -> validate.py,
+# which writes out/validation.json (the contract: ../README.md; stage rules: ../pipeline.mk).
+#   make                    the medium resolution (a/20, the .geo's own size)
+#   make RES=demo|fine      a/10 (the CI resolution) or a/40
+#   make refinement         demo, medium, fine, then the refinement table and plot (refinement.py)
+#   make RES=coarse         a/6: the 2D run that ../dambreak-3d's demo (a/6) is compared with
+RESOLUTIONS := coarse demo medium fine
+RES ?= medium
+# a = 0.05715 m: h = a/6, a/10, a/20 (dambreak.geo), a/40.
+VARIANT_coarse := mesh.size=0.009525
+VARIANT_demo := mesh.size=0.005715
+VARIANT_medium :=
+# fine: to T = 3.2 only (the compared range; the whole 0.45 s is hours with this engine).
+VARIANT_fine := mesh.size=0.00142875 solver.dt=5.0e-4 solver.end_time=0.175
+INPUTS := dambreak.geo
+VALIDATE := validate.py
 
-.PHONY: all check refinement clean
+include ../pipeline.mk
 
-all: check
-
-build/mesh.msh: case.toml dambreak.geo
-	$(SLIDEWAVE) prep case.toml --overwrite
-
-run/monitors.h5: build/mesh.msh
-	$(SLIDEWAVE) run case.toml --overwrite --threads $(THREADS)
-
-check: run/monitors.h5
-	./check_front.py run
-
-# Refinement study: 10, 20 and 40 elements across the column; the front error and the
-# volume drift must shrink with h (printed by check_front.py for each).
-RESOLUTIONS = 10 20 40
-refinement:
-	@for n in $(RESOLUTIONS); do \
-	  mkdir -p refine-$$n && \
-	  sed "s|^h = a / 20;|h = a / $$n;|" dambreak.geo > refine-$$n/dambreak.geo && \
-	  cp case.toml refine-$$n/case.toml && \
-	  ( cd refine-$$n && ../$(SLIDEWAVE) prep case.toml --overwrite && \
-	    ../$(SLIDEWAVE) run case.toml --overwrite --progress=never --threads $(THREADS) ) || exit 1; \
-	done
-	@for n in $(RESOLUTIONS); do echo "== $$n elements across the column"; ./check_front.py refine-$$n/run | tail -1; done
-
-clean:
-	rm -rf build run out refine-*
+REFINEMENT := demo medium fine
+.PHONY: refinement
+refinement: refinement.py ../../scripts/lab_validation.py
+	@for r in $(REFINEMENT); do $(MAKE) --no-print-directory RES=$$r post || exit 1; done
+	$(PYTHON) refinement.py $(REFINEMENT)

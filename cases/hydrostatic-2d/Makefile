@@ -1,18 +1,12 @@
-# hydrostatic-2d: `make` meshes, runs and checks the column at rest (README.md).
-SLIDEWAVE ?= ../../build/cli/slidewave
-THREADS ?= 2
+# hydrostatic-2d: a water column at rest (README.md): prep -> run -> post -> validate.py,
+# which writes out/validation.json (the contract: ../README.md; stage rules: ../pipeline.mk).
+#   make               the medium resolution (h = 2.5 cm, the .geo's own size)
+#   make RES=demo      h = 5 cm
+RESOLUTIONS := demo medium
+RES ?= medium
+VARIANT_demo := mesh.size=0.05
+VARIANT_medium :=
+INPUTS := column.geo
+VALIDATE := validate.py
 
-.PHONY: all check clean
-all: check
-
-build/mesh.msh: case.toml column.geo
-	$(SLIDEWAVE) prep case.toml --overwrite --progress=never
-
-run/monitors.h5: build/mesh.msh
-	$(SLIDEWAVE) run case.toml --overwrite --progress=never --threads $(THREADS)
-
-check: run/monitors.h5
-	./check_hydrostatic.py run
-
-clean:
-	rm -rf build run out
+include ../pipeline.mk

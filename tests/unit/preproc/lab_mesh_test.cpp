@@ -71,6 +71,17 @@ TEST(LabMesh, ThreeDimensionalColumnKeepsItsVolume) {
   EXPECT_NEAR(stats.find("slip")->measure, 0.4 * 0.3, 1e-12);
 }
 
+TEST(LabMesh, CaseMeshSizeReplacesTheGeoSizes) {
+  // column_2d.geo gives h = 0.1 m; mesh.size = 0.05 m halves it: about 4x the triangles.
+  const fs::path dir = fresh_dir("size");
+  const auto own = mesh_geo_file(data_dir / "column_2d.geo", 2, dir / "own.msh");
+  const auto finer = mesh_geo_file(data_dir / "column_2d.geo", 2, dir / "finer.msh", slidewave::formats::Overwrite::allow, 0.05);
+  const double ratio = static_cast<double>(finer.find("water")->elements) / own.find("water")->elements;
+  EXPECT_GT(ratio, 3.0);
+  EXPECT_LT(ratio, 5.5);
+  EXPECT_NEAR(finer.find("water")->measure, 0.5, 1e-12);
+}
+
 TEST(LabMesh, SameGeoGivesByteIdenticalMesh) {
   const fs::path dir = fresh_dir("repeat");
   mesh_geo_file(data_dir / "column_3d.geo", 3, dir / "a.msh");

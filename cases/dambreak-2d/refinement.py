@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""Refinement study of dambreak-2d (issue 3): front error and volume drift against h.
+
+    refinement.py RES [RES ...]      (`make refinement`: demo medium fine = a/10, a/20, a/40)
+
+For each resolution folder RES/ (run by the Makefile), from RES/run/monitors.h5: the largest
+and the RMS relative error of the surge front against both Martin & Moyce series for T in
+[0.8, 3], and the largest |V - V0| / V0 until T = 3 and over the whole run. Writes
+out/refinement.md (the table), out/refinement.json and out/refinement.png (front and volume
+curves), and exits 1 when the front error or the volume drift does not shrink from each
+resolution to the next finer one.
+"""
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+import lab_validation as lv  # noqa: E402
+
+A = 0.05715  # m, the column width of dambreak.geo
+
+
+def measure(res):
+    res_dir = os.path.join(HERE, res)
+    monitors = lv.read_monitors(res_dir)
+    T, Z = lv.dimensionless_front(monitors, A)
+    errors = []
+    for name, _ in lv.MARTIN_MOYCE[1]:
+        T_exp, Z_exp = lv.read_front_series(lv.MARTIN_MOYCE[0], name)
+        errors += [p["error"] for p in lv.front_errors(T, Z, T_exp, Z_exp, lv.FRONT_RANGE)]
+    if not errors or any(e is None for e in errors):
+        sys.exit(f"refinement.py: {res}: the run does not cover T in [0.8, 3]")
+    v0 = A * 2 * A
+    time_scale = math.sqrt(2 * lv.G / A)
+    wall = lv.stage_resources(res_dir).get("run", {}).get("wall_seconds")
+    return {"resolution": res, "h_m": lv.mesh_size(res_dir, A / 20), "nodes": int(monitors["nodes"][0]),
+            "steps": int(len(T)), "end_T": float(T[-1]),
+            "front_max_error": float(max(abs(e) for e in errors)),
+            "front_rms_error": float(math.sqrt(sum(e * e for e in errors) / len(errors))),
+            "volume_drift_T3": lv.volume_change(monitors, "water", v0, lv.FRONT_RANGE[1] / time_scale),
+            "volume_drift_run": lv.volume_change(monitors, "water", v0),
+            "run_wall_seconds": wall, "curves": (T, Z, monitors["volume.water"] / v0 - 1.0)}
+
+
+def table(rows):
+    lines = ["| resolution | h | nodes | steps | front max error | front RMS error | volume drift T <= 3 | "
+             "volume drift whole run | run wall |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        wall = "--" if r["run_wall_seconds"] is None else f"{r['run_wall_seconds']:.0f} s"
+        lines.append(f"| {r['resolution']} | a/{A / r['h_m']:.0f} | {r['nodes']} | {r['steps']} | "
+                     f"{100 * r['front_max_error']:.1f}% | {100 * r['front_rms_error']:.1f}% | "
+                     f"{100 * r['volume_drift_T3']:.2f}% | {100 * r['volume_drift_run']:.2f}% (T <= {r['end_T']:.1f}) | {wall} |")
+    return "\n".join(lines)
+
+
+def shrinks(rows, key):
+    return all(finer[key] < coarser[key] for coarser, finer in zip(rows, rows[1:]))
+
+
+def main():
+    rows = sorted((measure(res) for res in sys.argv[1:]), key=lambda r: -r["h_m"])
+    verdict = {key: shrinks(rows, key) for key in ("front_max_error", "front_rms_error", "volume_drift_T3",
+                                                   "volume_drift_run")}
+    out = os.path.join(HERE, "out")
+    os.makedirs(out, exist_ok=True)
+    text = table(rows) + "\n\nShrinks with h: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in verdict.items())
+    with open(os.path.join(out, "refinement.md.partial"), "w", encoding="utf-8") as f:
+        f.write(text + "\n")
+    os.replace(os.path.join(out, "refinement.md.partial"), os.path.join(out, "refinement.md"))
+    with open(os.path.join(out, "refinement.json.partial"), "w", encoding="utf-8") as f:
+        json.dump({"rows": [{k: v for k, v in r.items() if k != "curves"} for r in rows], "shrinks": verdict}, f, indent=2)
+        f.write("\n")
+    os.replace(os.path.join(out, "refinement.json.partial"), os.path.join(out, "refinement.json"))
+    plot(os.path.join(out, "refinement.png"), rows)
+    print(text)
+    print("wrote out/refinement.md, out/refinement.json, out/refinement.png")
+    return 0 if verdict["front_max_error"] and verdict["volume_drift_T3"] else 1
+
+
+def plot(path, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (front, volume) = plt.subplots(1, 2, figsize=(10, 4))
+    for r in rows:
+        T, Z, dV = r["curves"]
+        label = f"{r['resolution']} (h = a/{A / r['h_m']:.0f})"
+        front.plot(T, Z, label=label)
+        volume.plot(T, 100 * dV, label=label)
+    for (name, label), marker in zip(lv.MARTIN_MOYCE[1], "os"):
+        T_exp, Z_exp = lv.read_front_series(lv.MARTIN_MOYCE[0], name)
+        front.plot(T_exp, Z_exp, marker, mfc="none", color="k", label=label)
+    front.axvspan(*lv.FRONT_RANGE, color="0.9", zorder=0)
+    front.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = x_front / a", title="surge front", xlim=(0, 6), ylim=(0.8, 8.5))
+    volume.axhspan(-100 * lv.VOLUME_TOLERANCE, 100 * lv.VOLUME_TOLERANCE, color="0.9", zorder=0, label="+-2%")
+    volume.set(xlabel="T = t sqrt(2g/a)", ylabel="(V - V0) / V0 (%)", title="water volume")
+    for ax in (front, volume):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    lv._save(fig, path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -22,3 +22,6 @@ REFINEMENT := demo medium fine
 refinement: refinement.py ../../scripts/lab_validation.py
 	@for r in $(REFINEMENT); do $(MAKE) --no-print-directory RES=$$r post || exit 1; done
 	$(PYTHON) refinement.py $(REFINEMENT)
+
+# The shared measurements of the issue-3 lab cases.
+out/validation.json: ../../scripts/lab_validation.py

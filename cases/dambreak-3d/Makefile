@@ -24,3 +24,6 @@ run-2d:
 	@$(MAKE) --no-print-directory -C ../dambreak-2d RES=$(RES_2D_$(RES)) SLIDEWAVE=$(SLIDEWAVE) PYTHON=$(PYTHON) \
 	  RUN_FLAGS="$(RUN_FLAGS)" run
 out/validation.json: run-2d
+
+# The shared measurements of the issue-3 lab cases.
+out/validation.json: ../../scripts/lab_validation.py

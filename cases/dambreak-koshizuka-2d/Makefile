@@ -11,3 +11,6 @@ INPUTS := dambreak.geo
 VALIDATE := validate.py
 
 include ../pipeline.mk
+
+# The shared measurements of the issue-3 lab cases.
+out/validation.json: ../../scripts/lab_validation.py

@@ -10,3 +10,6 @@ INPUTS := column.geo
 VALIDATE := validate.py
 
 include ../pipeline.mk
+
+# The shared measurements of the issue-3 lab cases.
+out/validation.json: ../../scripts/lab_validation.py

@@ -21,6 +21,10 @@ PYTHON ?= /usr/bin/python3
 SLIDEWAVE_FLAGS ?= --progress=never --overwrite
 RUN_FLAGS ?=
 TIME := /usr/bin/time -v -o
+# OpenMP threads that wait sleep instead of spinning: on a machine shared with other jobs a
+# spinning thread takes the CPU the working one needs. Measured on the Vajont demo (10 steps,
+# --threads 2, load average ~15): 175 s of CPU spinning, 6.0 s passive, 5.8 s with one thread.
+export OMP_WAIT_POLICY ?= PASSIVE
 SCRIPTS := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))../scripts)
 
 ifeq ($(filter $(RES),$(RESOLUTIONS)),)
@@ -28,7 +32,7 @@ $(error RES must be one of: $(RESOLUTIONS) (got '$(RES)'))
 endif
 R := $(RES)
 
-.PHONY: all case prep run post validate clean clean-all validate-plan
+.PHONY: all case prep run post validate validate-partial clean clean-all validate-plan
 all: validate
 
 case: $(R)/case.toml
@@ -59,6 +63,11 @@ $(R)/logs/post.time: $(R)/logs/run.time
 
 out/validation.json: $(R)/logs/post.time $(VALIDATE) $(SCRIPTS)/validation_tools.py
 	$(PYTHON) $(VALIDATE) $(R) $@
+
+# The case's script on whatever the stages have written so far (a run stopped before its end
+# time: the script marks the result partial, with the event time reached). No stage is run.
+validate-partial:
+	$(PYTHON) $(VALIDATE) $(R) out/validation.json
 
 # For scripts/validation_report.py: the resolution folder, then why it is not run (empty
 # when it is expected to finish).

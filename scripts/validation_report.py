@@ -139,6 +139,16 @@ def copy_plots(name, document):
     return links
 
 
+def partial_note(document):
+    """'' for a finished run; else what the run reached (validation_tools.run_status)."""
+    run = document.get("run", {})
+    if run.get("complete", True):
+        return ""
+    return (f"**Partial run**: the run stopped at t = {fmt(run.get('reached_time_s'))} s of "
+            f"{fmt(run.get('end_time_s'))} s (no completed run stage). The quantities below are "
+            f"measured on what it wrote; those of the rest of the event are missing.")
+
+
 def case_section(name, outcome):
     lines = [f"## {name}", ""]
     if "not_run" in outcome:
@@ -162,6 +172,8 @@ def case_section(name, outcome):
                          + (f", {r['cpu_percent']} % CPU" if r.get("cpu_percent") is not None else "")
                          + (f" (`{r['command']}`)" if r.get("command") else ""))
     lines += ["; ".join(facts) + f". Reference: {document.get('reference', '')}.", ""]
+    if partial_note(document):
+        lines += [partial_note(document) + (f" ({outcome['stopped']})" if outcome.get("stopped") else ""), ""]
     lines += ["| quantity | ours | reference | error | tolerance | unit | pass |", "|---|---|---|---|---|---|---|"]
     for q in document["quantities"]:
         verdict = "pass" if q["pass"] else "**FAIL**"
@@ -201,11 +213,18 @@ def main():
         if not args.no_run:
             outcome["status"], _, outcome["log"], started = run_case(name, args.slidewave, args.res, args.timeout)
         if outcome["status"] == "timeout":
-            outcome["not_run"] = (f"stopped after {args.timeout:g} s of wall time (limit --timeout), at t = "
-                                  f"{reached_time(name, folder) or 0:g} s of the event")
-            outcome["resolution"] = folder
-            outcomes[name] = outcome
-            continue
+            # What the stopped run wrote is still measured, as a partial result.
+            stopped = f"stopped after {args.timeout:g} s of wall time (--timeout)"
+            partial = subprocess.run(["make", "-s", "--no-print-directory", *make_args(name, args.slidewave, args.res),
+                                      "validate-partial"], capture_output=True, text=True)
+            if folder is None or partial.returncode != 0 or not os.path.isfile(json_path) \
+                    or os.path.getmtime(json_path) < started - 1.0:
+                outcome["not_run"] = f"{stopped}, at t = {reached_time(name, folder) or 0:g} s of the event"
+                outcome["resolution"] = folder
+                outcomes[name] = outcome
+                continue
+            outcome["status"] = 0
+            outcome["stopped"] = stopped
         fresh = os.path.isfile(json_path) and os.path.getmtime(json_path) >= started - 1.0
         if outcome["status"] == 0 and fresh:
             with open(json_path, encoding="utf-8") as f:
@@ -240,12 +259,12 @@ def main():
             lines.append(f"| {name} | -- | did not complete | -- | -- |")
             continue
         passed = sum(1 for q in document["quantities"] if q["pass"])
-        all_good &= passed == len(document["quantities"])
+        all_good &= passed == len(document["quantities"]) and not partial_note(document)
         run = document.get("resources", {}).get("run", {})
         wall = f"{run['wall_seconds']:.0f} s" if run.get("wall_seconds") is not None else "--"
         memory = f"{run['peak_memory_mb']:.0f} MB" if run.get("peak_memory_mb") is not None else "--"
-        lines.append(f"| {name} | {document.get('resolution')} | {passed} / {len(document['quantities'])} | "
-                     f"{wall} | {memory} |")
+        lines.append(f"| {name} | {document.get('resolution')} | {passed} / {len(document['quantities'])}"
+                     f"{' (partial run)' if partial_note(document) else ''} | {wall} | {memory} |")
     lines.append("")
     if others:
         lines += ["Cases without a `validate` target writing `out/validation.json` (not run): "

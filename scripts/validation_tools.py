@@ -98,8 +98,23 @@ def stage_resources(log_dir, stages=("prep", "run", "post")):
     return resources
 
 
+def run_status(res_dir, end_time):
+    """Whether the run stage finished (its time log, the completion stamp of cases/pipeline.mk,
+    exists) and the last event time in run/monitors.h5: a stopped run is validated as partial."""
+    reached = None
+    try:
+        import h5py
+        with h5py.File(os.path.join(res_dir, "run", "monitors.h5"), "r") as f:
+            reached = round(float(f["time"][-1]), 6) if len(f["time"]) else None
+    except (OSError, KeyError, ImportError):
+        pass
+    return {"complete": os.path.isfile(os.path.join(res_dir, "logs", "run.time")),
+            "reached_time_s": reached, "end_time_s": float(end_time)}
+
+
 def write_validation(path, case, resolution, quantities, **extra):
-    """out/validation.json: {case, resolution, quantities: [...], ...extra}, written atomically."""
+    """out/validation.json: {case, resolution, quantities: [...], ...extra}, written atomically.
+    With extra run={"complete": False, ...} (run_status), the document is partial."""
     document = {"case": case, "resolution": resolution, "quantities": quantities}
     document.update(extra)
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
@@ -109,7 +124,10 @@ def write_validation(path, case, resolution, quantities, **extra):
         f.write("\n")
     os.replace(tmp, path)
     failed = [q["quantity"] for q in quantities if not q["pass"]]
-    print(f"{case} ({resolution}): {len(quantities) - len(failed)}/{len(quantities)} quantities pass"
+    run = document.get("run", {})
+    partial = "" if run.get("complete", True) else (
+        f" (PARTIAL: the run stopped at t = {run.get('reached_time_s')} s of {run.get('end_time_s')} s)")
+    print(f"{case} ({resolution}){partial}: {len(quantities) - len(failed)}/{len(quantities)} quantities pass"
           + (f"; failing: {', '.join(failed)}" if failed else ""))
 
 
@@ -125,6 +143,9 @@ def format_table(document):
     lines.insert(1, "  ".join("-" * w for w in widths))
     passed = sum(1 for q in document["quantities"] if q["pass"])
     lines.append(f"{document['case']} ({document['resolution']}): {passed}/{len(document['quantities'])} pass")
+    run = document.get("run", {})
+    if not run.get("complete", True):
+        lines.append(f"  PARTIAL: the run stopped at t = {run.get('reached_time_s')} s of {run.get('end_time_s')} s")
     for stage, r in document.get("resources", {}).items():
         if r.get("wall_seconds") is not None:
             lines.append(f"  {stage}: {r['wall_seconds']:.1f} s wall, {r['peak_memory_mb']:.0f} MB peak memory"

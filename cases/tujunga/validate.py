@@ -392,6 +392,7 @@ def main():
     vt.write_validation(out_json, "tujunga", os.path.basename(os.path.normpath(run_dir)), q,
                         reference="the inputs (hypothetical event, no observations)",
                         mesh_size_m=case["mesh"]["size"], resources=vt.stage_resources(os.path.join(run_dir, "logs")),
+                        run=vt.run_status(run_dir, case["solver"]["end_time"]),
                         plots=[os.path.relpath(p, case_root) for p in
                                [water_plot, overlay, *plots, os.path.join(run_dir, "out", "plots", "map_eta_max.png")]
                                if os.path.isfile(p)])

@@ -399,6 +399,7 @@ def main():
     vt.write_validation(
         out_json, "vajont", os.path.basename(os.path.normpath(run_dir)), q,
         reference=PAPER, mesh_size_m=case["mesh"]["size"], end_time_s=float(t[-1]) if len(t) else None,
+        run=vt.run_status(run_dir, case["solver"]["end_time"]),
         steps=int(len(t) - 1), resources=resources,
         plots=[os.path.relpath(p, os.path.dirname(os.path.abspath(out_json)) + "/..") for p in plots])
 

@@ -99,8 +99,9 @@ def stage_resources(log_dir, stages=("prep", "run", "post")):
 
 
 def run_status(res_dir, end_time):
-    """Whether the run stage finished (its time log, the completion stamp of cases/pipeline.mk,
-    exists) and the last event time in run/monitors.h5: a stopped run is validated as partial."""
+    """Whether the run finished (its last monitor row is at the end time, or the run stage's
+    time log, the completion stamp of cases/pipeline.mk, exists) and the last event time in
+    run/monitors.h5: a stopped run is validated as partial."""
     reached = None
     try:
         import h5py
@@ -108,7 +109,8 @@ def run_status(res_dir, end_time):
             reached = round(float(f["time"][-1]), 6) if len(f["time"]) else None
     except (OSError, KeyError, ImportError):
         pass
-    return {"complete": os.path.isfile(os.path.join(res_dir, "logs", "run.time")),
+    reached_end = reached is not None and reached >= float(end_time) - 1e-6
+    return {"complete": reached_end or os.path.isfile(os.path.join(res_dir, "logs", "run.time")),
             "reached_time_s": reached, "end_time_s": float(end_time)}
 
 

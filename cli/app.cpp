@@ -69,8 +69,11 @@ spdlog::level::level_enum log_level_of(const CommonFlags& flags) {
 }
 
 // One logger to stderr (stdout stays for results: `info --json`, `validate`'s verdict).
+// It is made fresh for each command line and becomes spdlog's default, replacing the last
+// one: not registered under a name of its own (stderr_color_mt), which a second command
+// line in the same process (a test, a library caller) would find taken.
 void set_up_logging(spdlog::level::level_enum level) {
-  auto logger = spdlog::stderr_color_mt("slidewave");
+  auto logger = std::make_shared<spdlog::logger>("slidewave", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
   // On a terminal, a message may come while a progress bar is drawn: "\r\033[K" first
   // clears the bar's line, the message takes it, and the bar redraws below on its next update.
   const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -112,8 +115,9 @@ int run_command_line(int argc, char** argv) {
   app.set_version_flag("--version", version_text(), "Print the version and exit");
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 success; 1 runtime or numerical failure; 2 usage error; "
-      "3 invalid case file or input data.\n"
+      "Exit codes: 0 success; 1 runtime or numerical failure (a diverged run, a full disk); 2 usage error; "
+      "3 invalid case file or input data (a damaged checkpoint too); 130 / 143 `run` stopped by Ctrl-C / SIGTERM "
+      "(checkpoint written).\n"
       "Each subcommand has its own --help. The case file is documented in docs/case-file.md.");
 
   CommonFlags top_flags;
@@ -148,7 +152,17 @@ int run_command_line(int argc, char** argv) {
   RunOptions run_options;
   auto* run = add_subcommand("run", "Run the PFEM solver on build/ -> run/ (snapshots, run.xdmf, monitors, envelopes)");
   add_case_file(run);
-  run->add_flag("--restart", run_options.restart, "Continue from run/checkpoint.h5 instead of starting at t = 0");
+  run->add_flag("--restart", run_options.restart,
+                "Continue from run/checkpoint.h5 instead of starting at t = 0: monitors, envelopes and snapshots "
+                "go on as if the run had never stopped (same bytes as an uninterrupted run with the same threads)");
+  run->footer(
+      "Checkpoints (run/checkpoint.h5, replaced atomically) are written every [output] checkpoint_interval of "
+      "simulated time, at the end, when the run diverges and on Ctrl-C / SIGTERM.\n"
+      "Exit codes: 0 done; 1 runtime or numerical failure (diverged: the message names the time, the worst node's "
+      "position and material, and the checkpoint holds the last good step; disk full or unwritable run/: the "
+      "message names the file, nothing is left half-written); 2 usage error; 3 invalid case or input data, or a "
+      "missing, damaged or truncated checkpoint with --restart; 130 stopped by Ctrl-C (SIGINT), 143 stopped by "
+      "SIGTERM, both after writing the checkpoint: continue with --restart. docs/restart.md has the details.");
   run->add_option("--end-time", run_options.end_time, "Simulated time to stop at, in s (overrides [solver] end_time)")
       ->check(CLI::PositiveNumber)
       ->option_text("SECONDS");

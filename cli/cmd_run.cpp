@@ -1,32 +1,40 @@
-// slidewave run: build/mesh.msh -> run/ (snapshots + run.xdmf, monitors.h5, checkpoint.h5).
+// slidewave run: build/mesh.msh -> run/ (snapshots + run.xdmf, monitors.h5, envelopes.h5,
+// checkpoint.h5). docs/restart.md tells the user's side of checkpoints and restarts.
 //
 // The stage reads the initial point cloud written by `slidewave prep`, gives every part its
 // material and initial velocity, and advances the PFEM (solver/time) to end_time, remeshing
-// every step (solver/remesh). After every step one row goes to run/monitors.h5 (the
-// scheme's own columns, then the probes and sections of solver/monitors); every
-// snapshot_interval a snapshot goes to run/snapshots/ and run.xdmf is rewritten. At the
-// end, and when the run diverges, the full state goes to run/checkpoint.h5, from which
-// --restart continues. Every file is written under a temporary name and renamed.
-#include <spdlog/spdlog.h>
+// every step (solver/remesh). monitors.h5 gets one row for the initial state (t = 0) and one
+// after every step (the scheme's own columns, then the probes and sections of
+// solver/monitors); every snapshot_interval a snapshot goes to run/snapshots/ and run.xdmf is
+// rewritten. The full state (mesh, time loop, monitor rows, envelope accumulators, output
+// schedule) goes to run/checkpoint.h5 every checkpoint_interval, at the end, on SIGINT or
+// SIGTERM (exit 128 + signal) and when the run diverges (exit 1, the last good step);
+// `--restart` continues from it and writes the same bytes as an uninterrupted run.
+// Every file is written in memory, then under a temporary name, then renamed: a full disk or
+// a kill leaves the previous file or none, never half of one.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <array>
 #include <cmath>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
+#include "cli/app.hpp"
 #include "cli/commands.hpp"
+#include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "formats/msh_file.hpp"
 #include "postproc/georef_reader.hpp"
 #include "postproc/run_setup.hpp"
+#include "solver/checkpoint/checkpoint.hpp"
+#include "solver/fem/element_geometry.hpp"
 #include "solver/materials/material_config.hpp"
 #include "solver/mesh/mesh_from_msh.hpp"
 #include "solver/monitors/envelope_file.hpp"
+#include "solver/monitors/monitor_table.hpp"
 #include "solver/monitors/run_monitors.hpp"
-#include "solver/output/monitor_file.hpp"
-#include "solver/output/snapshot.hpp"
 #include "solver/output/snapshot_series.hpp"
 #include "solver/remesh/remesh.hpp"
 #include "solver/time/pfem_simulation.hpp"
@@ -35,6 +43,8 @@ namespace slidewave::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using solver::monitors::Column;
+using solver::monitors::MonitorTable;
 
 formats::Diagnostic problem(const fs::path& file, const std::string& key, const std::string& message) {
   formats::Diagnostic d;
@@ -44,17 +54,52 @@ formats::Diagnostic problem(const fs::path& file, const std::string& key, const 
   return d;
 }
 
-// The scheme's columns of monitors.h5 (docs/results-layout.md).
-struct SchemeColumns {
-  std::size_t time, dt, iterations, velocity_error, pressure_error, cutbacks, kinetic, potential, max_speed, nodes, elements;
-  std::vector<std::size_t> volume;
-  std::vector<std::size_t> extent_min, extent_max;  // per axis
-};
+// The scheme's columns of monitors.h5 (docs/results-layout.md), in order; the probes and
+// sections of RunMonitors follow.
+std::vector<Column> scheme_columns(const std::vector<std::string>& materials, int dim) {
+  const std::string volume_unit = dim == 2 ? "m2" : "m3";
+  const std::string energy_unit = dim == 2 ? "J m-1" : "J";
+  std::vector<Column> c{{"time", "s", "simulated time at the end of the step (0: the initial state)"},
+                        {"dt", "s", "time step (0 in the row of the initial state)"},
+                        {"iterations", "1", "nonlinear iterations of the two-step scheme"},
+                        {"velocity_error", "1", "last relative velocity increment e_v"},
+                        {"pressure_error", "1", "last relative pressure change e_p"},
+                        {"cutbacks", "1", "time-step cut-backs this step needed"}};
+  for (const auto& name : materials)
+    c.push_back({"volume." + name, volume_unit, "volume of the elements of material " + name});
+  for (const auto& name : materials)
+    c.push_back({"escaped_volume." + name, volume_unit,
+                 "volume of material " + name + " carried by nodes removed since t = 0 because they left the domain"});
+  c.push_back({"escaped_nodes", "1", "nodes removed since t = 0 because they left the domain"});
+  c.push_back({"kinetic_energy", energy_unit, "kinetic energy of the fluid nodes"});
+  c.push_back({"potential_energy", energy_unit, "potential energy of the fluid nodes (origin of the frame)"});
+  c.push_back({"max_speed", "m s-1", "largest speed of the fluid nodes"});
+  const char* axes[3] = {"x", "y", "z"};
+  for (int d = 0; d < dim; ++d) {
+    c.push_back({std::string("extent.") + axes[d] + "_min", "m", std::string("smallest ") + axes[d] + " of the meshed fluid nodes"});
+    c.push_back({std::string("extent.") + axes[d] + "_max", "m",
+                 std::string("largest ") + axes[d] + " of the meshed fluid nodes (x: the surge front)"});
+  }
+  c.push_back({"nodes", "1", "nodes of the point cloud"});
+  c.push_back({"elements", "1", "elements after remeshing"});
+  return c;
+}
 
-// Bounding box of the fluid nodes that are in an element (spray excluded): the surge
-// front of a dam break is extent.x_max.
+// The scheme's part of a row, in the order of scheme_columns.
 template <int Dim>
-void fluid_extent(const solver::ParticleMesh<Dim>& mesh, std::array<double, 3>& lo, std::array<double, 3>& hi) {
+std::vector<double> scheme_row(const solver::StepReport& r, const solver::ParticleMesh<Dim>& mesh, std::size_t materials) {
+  std::vector<double> row{r.time, r.dt, static_cast<double>(r.scheme.iterations), r.scheme.velocity_error,
+                          r.scheme.pressure_error, static_cast<double>(r.cutbacks)};
+  const auto entry = [](const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : 0.0; };
+  for (std::size_t k = 0; k < materials; ++k) row.push_back(entry(r.volume_per_material, k));
+  for (std::size_t k = 0; k < materials; ++k) row.push_back(entry(r.escaped_volume_per_material, k));
+  row.push_back(static_cast<double>(r.escaped_nodes));
+  row.push_back(r.kinetic_energy);
+  row.push_back(r.potential_energy);
+  row.push_back(r.max_speed);
+  // Bounding box of the fluid nodes that are in an element (spray excluded): the surge
+  // front of a dam break is extent.x_max.
+  std::array<double, 3> lo, hi;
   lo.fill(std::numeric_limits<double>::quiet_NaN());
   hi.fill(std::numeric_limits<double>::quiet_NaN());
   bool any = false;
@@ -67,33 +112,129 @@ void fluid_extent(const solver::ParticleMesh<Dim>& mesh, std::array<double, 3>& 
     }
     any = true;
   }
+  for (int d = 0; d < Dim; ++d) {
+    row.push_back(lo[static_cast<std::size_t>(d)]);
+    row.push_back(hi[static_cast<std::size_t>(d)]);
+  }
+  row.push_back(static_cast<double>(r.node_count));
+  row.push_back(static_cast<double>(r.element_count));
+  return row;
 }
 
-SchemeColumns declare_columns(solver::output::MonitorFile& file, const std::vector<std::string>& materials, int dim) {
-  SchemeColumns c;
-  const std::string volume_unit = dim == 2 ? "m2" : "m3";
-  const std::string energy_unit = dim == 2 ? "J m-1" : "J";
-  c.time = file.add_column({"time", "s", "simulated time at the end of the step"});
-  c.dt = file.add_column({"dt", "s", "time step"});
-  c.iterations = file.add_column({"iterations", "1", "nonlinear iterations of the two-step scheme"});
-  c.velocity_error = file.add_column({"velocity_error", "1", "last relative velocity increment e_v"});
-  c.pressure_error = file.add_column({"pressure_error", "1", "last relative pressure change e_p"});
-  c.cutbacks = file.add_column({"cutbacks", "1", "time-step cut-backs this step needed"});
-  for (const auto& name : materials)
-    c.volume.push_back(file.add_column({"volume." + name, volume_unit, "volume of the elements of material " + name}));
-  c.kinetic = file.add_column({"kinetic_energy", energy_unit, "kinetic energy of the fluid nodes"});
-  c.potential = file.add_column({"potential_energy", energy_unit, "potential energy of the fluid nodes (origin of the frame)"});
-  c.max_speed = file.add_column({"max_speed", "m s-1", "largest speed of the fluid nodes"});
-  const char* axes[3] = {"x", "y", "z"};
-  for (int d = 0; d < dim; ++d) {
-    c.extent_min.push_back(file.add_column({std::string("extent.") + axes[d] + "_min", "m",
-                                            std::string("smallest ") + axes[d] + " of the meshed fluid nodes"}));
-    c.extent_max.push_back(file.add_column({std::string("extent.") + axes[d] + "_max", "m",
-                                            std::string("largest ") + axes[d] + " of the meshed fluid nodes (x: the surge front)"}));
+// The report of the initial state, for the t = 0 row: volumes of the remeshed initial
+// cloud, energies with the lumped element mass rho V_e / (Dim + 1) per node (the scheme's
+// nodal mass, which it only assembles inside a step). No step yet: dt, iterations and
+// cut-backs are 0, the residuals NaN.
+template <int Dim>
+solver::StepReport initial_report(const solver::ParticleMesh<Dim>& mesh, const solver::MaterialTable& materials,
+                                  const std::array<double, 3>& gravity) {
+  solver::StepReport r;
+  r.scheme.velocity_error = r.scheme.pressure_error = std::numeric_limits<double>::quiet_NaN();
+  r.node_count = mesh.nodes.size();
+  r.element_count = mesh.elements.size();
+  const std::size_t count = std::max<std::size_t>(materials.materials.size(), 1);
+  r.volume_per_material.assign(count, 0.0);
+  r.escaped_volume_per_material.assign(count, 0.0);
+  std::vector<double> mass(mesh.nodes.size(), 0.0);
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    std::array<solver::Vec<Dim>, Dim + 1> x;
+    for (int a = 0; a < Dim + 1; ++a) x[a] = mesh.nodes.x[static_cast<std::size_t>(mesh.elements.nodes[e][a])];
+    const double volume = std::abs(solver::fem::signed_volume<Dim>(x));
+    const auto m = std::min(static_cast<std::size_t>(std::max(mesh.elements.material[e], 0)), count - 1);
+    r.volume_per_material[m] += volume;
+    const double density = m < materials.materials.size() ? materials.materials[m].density : 0.0;
+    for (auto node : mesh.elements.nodes[e]) mass[static_cast<std::size_t>(node)] += density * volume / (Dim + 1);
   }
-  c.nodes = file.add_column({"nodes", "1", "nodes of the point cloud"});
-  c.elements = file.add_column({"elements", "1", "elements after remeshing"});
-  return c;
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
+    if (mesh.nodes.kind[i] != solver::NodeKind::fluid) continue;
+    double speed2 = 0.0, height = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      speed2 += mesh.nodes.v[i][d] * mesh.nodes.v[i][d];
+      height -= gravity[static_cast<std::size_t>(d)] * mesh.nodes.x[i][d];
+    }
+    r.kinetic_energy += 0.5 * mass[i] * speed2;
+    r.potential_energy += mass[i] * height;
+    r.max_speed = std::max(r.max_speed, std::sqrt(speed2));
+  }
+  return r;
+}
+
+// When the next output of a periodic kind (snapshot, checkpoint) is due, in simulated time.
+struct Schedule {
+  double interval = 0.0;  // s; <= 0: never
+  double next = 0.0;      // s
+
+  bool due(double time) const { return interval > 0.0 && time >= next - 1e-9 * interval; }
+  // The first multiple of the interval after `time`.
+  void passed(double time) {
+    if (interval > 0.0) next = (std::floor(time / interval + 1e-9) + 1.0) * interval;
+  }
+};
+
+std::vector<solver::checkpoint::MonitorColumnRows> rows_of(const MonitorTable& table) {
+  std::vector<solver::checkpoint::MonitorColumnRows> rows;
+  for (std::size_t c = 0; c < table.columns().size(); ++c) {
+    const auto& column = table.columns()[c];
+    rows.push_back({column.name, column.units, column.description, table.values(c)});
+  }
+  return rows;
+}
+
+// The checkpoint's rows into `table`, whose columns this run declared: the case must still
+// declare the same ones (a probe added to case.toml after the run started cannot be
+// continued: it has no history).
+void restore_rows(const fs::path& checkpoint, const std::vector<solver::checkpoint::MonitorColumnRows>& rows,
+                  MonitorTable& table) {
+  std::vector<std::string> expected, found;
+  for (const auto& c : table.columns()) expected.push_back(c.name);
+  for (const auto& c : rows) found.push_back(c.name);
+  if (expected != found)
+    throw formats::InputError(problem(
+        checkpoint, "",
+        fmt::format("the checkpoint's monitor columns ({}) are not those of the case ({}): case.toml changed since the "
+                    "run started (materials, probes, sections); run again without --restart",
+                    fmt::join(found, ", "), fmt::join(expected, ", "))));
+  MonitorTable restored(table.columns());
+  const std::size_t count = rows.empty() ? 0 : rows.front().values.size();
+  std::vector<double> row(rows.size());
+  for (std::size_t r = 0; r < count; ++r) {
+    for (std::size_t c = 0; c < rows.size(); ++c) row[c] = rows[c].values[r];
+    restored.append_row(row);
+  }
+  table = std::move(restored);
+}
+
+// " (N MB free on its device)": a failed write is most often a full disk.
+std::string free_space_note(const fs::path& folder) {
+  std::error_code ec;
+  const auto space = fs::space(folder, ec);
+  if (ec) return {};
+  return fmt::format(" ({:.3g} MB free on its device)", static_cast<double>(space.available) / 1.0e6);
+}
+
+// Runs `write`, turning an I/O failure into a message that names the output and says what
+// became of it (atomic writes: the previous version, or nothing).
+template <class Write>
+void write_output(const fs::path& path, Write&& write) {
+  try {
+    std::forward<Write>(write)();
+  } catch (const formats::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("cannot write {}{}: {}; the previous version of the file, if any, is left as it was",
+                                         path.string(), free_space_note(path.parent_path()), e.what()));
+  }
+}
+
+// run/ must be a folder this process can write in, before any long work: creating it and
+// reserving a temporary name there (removed again) proves both.
+void check_output_folder(const fs::path& run_dir) {
+  try {
+    fs::create_directories(run_dir / "snapshots");
+    formats::AtomicFile probe(run_dir / "snapshots" / ".write-test", formats::Overwrite::allow);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("cannot write the run's outputs in {}: {}", run_dir.string(), e.what()));
+  }
 }
 
 solver::linalg::SolverSettings direct_solver() {
@@ -104,6 +245,8 @@ solver::linalg::SolverSettings direct_solver() {
 
 template <int Dim>
 int run_dimension(const formats::CaseConfig& config, const RunOptions& run_options, const GlobalOptions& options) {
+  // From here on Ctrl-C and SIGTERM stop the run between two steps, with a checkpoint.
+  InterruptGuard interrupt;
   const fs::path msh_path = config.case_dir / "build" / "mesh.msh";
   const fs::path run_dir = config.case_dir / "run";
   if (!fs::exists(msh_path))
@@ -127,29 +270,32 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     georef = postproc::read_georef(config.case_dir / "build" / "georef.json");
   const auto monitor_spec = postproc::make_monitor_spec(config, material_names, georef, Dim);
 
-  const fs::path checkpoint = run_dir / "checkpoint.h5";
+  const fs::path checkpoint_path = run_dir / "checkpoint.h5";
   const fs::path monitors_path = run_dir / "monitors.h5";
+  const fs::path envelopes_path = run_dir / "envelopes.h5";
+  // A restart rewrites the files of its own run; a fresh run replaces nothing unasked.
   if (!run_options.restart)
-    formats::check_writable({monitors_path, run_dir / "run.xdmf", checkpoint}, overwrite_policy(options));
+    formats::check_writable({monitors_path, run_dir / "run.xdmf", checkpoint_path, envelopes_path},
+                            overwrite_policy(options));
 
-  // Initial state: the msh point cloud, or the checkpoint.
+  // Initial state: the msh point cloud, or the checkpoint (refused with exit 3 when damaged).
+  std::optional<solver::checkpoint::Checkpoint<Dim>> restart;
   solver::ParticleMesh<Dim> mesh;
-  double start_time = 0.0;
-  long start_step = 0;
   if (run_options.restart) {
-    if (!fs::exists(checkpoint))
-      throw formats::InputError(problem(checkpoint, "", "--restart needs run/checkpoint.h5, which does not exist"));
-    mesh = solver::output::read_snapshot<Dim>(checkpoint, start_time, start_step);
+    restart = solver::checkpoint::read_checkpoint<Dim>(checkpoint_path);
+    mesh = std::move(restart->mesh);
   } else {
     const auto msh = formats::read_msh(msh_path);
     mesh = solver::particle_mesh_from_msh<Dim>(msh, parts, material_names);
   }
-  spdlog::info("run: {} nodes, {} materials, {}D, from t = {} s", mesh.nodes.size(), materials.materials.size(), Dim,
-               start_time);
+  const double start_time = restart ? restart->time.time : 0.0;
+  spdlog::info("run: {} nodes, {} materials, {}D, from t = {} s{}", mesh.nodes.size(), materials.materials.size(), Dim,
+               start_time, restart ? fmt::format(" (step {}, {})", restart->time.step, checkpoint_path.string()) : "");
   // Lab cases have no DEM: their probes and sections are checked against the mesh.
   if (!config.terrain)
     if (auto problems = postproc::check_monitors_in_mesh<Dim>(config, monitor_spec, mesh); !problems.empty())
       throw formats::InputError(std::move(problems));
+  check_output_folder(run_dir);
 
   // Settings from [solver].
   const auto& s = config.solver;
@@ -165,103 +311,146 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   time.dt = s.dt;
   time.dt_min = s.dt_min;
   time.cfl = s.cfl;
+  time.max_cutbacks = s.max_cutbacks;
   time.threads = run_options.threads.value_or(s.threads);
   solver::RemeshSettings remesh_settings;
   remesh_settings.alpha = s.alpha;
+  const auto remesh = [remesh_settings](solver::ParticleMesh<Dim>& m) { solver::remesh<Dim>(m, remesh_settings); };
 
-  solver::PfemSimulation<Dim> simulation(std::move(mesh), materials, scheme, time,
-                                         [remesh_settings](solver::ParticleMesh<Dim>& m) {
-                                           solver::remesh<Dim>(m, remesh_settings);
-                                         });
-  simulation.set_clock(start_time, start_step);
-
-  // Outputs.
-  fs::create_directories(run_dir / "snapshots");
-  solver::output::SnapshotSeries snapshots(run_dir);
-  solver::output::MonitorFile monitor_file(monitors_path);
-  if (run_options.restart && fs::exists(monitors_path)) {
-    monitor_file = solver::output::MonitorFile::read(monitors_path);
-    monitor_file.truncate(static_cast<std::size_t>(start_step));
-    snapshots.resume(start_step);
-  }
-  const auto columns = declare_columns(monitor_file, material_names, Dim);
+  // The monitors: columns, and the rows and envelopes so far (a restart's, or t = 0's).
   solver::monitors::RunMonitors<Dim> monitors(monitor_spec);
-  std::vector<std::size_t> monitor_columns;
-  for (const auto& column : monitors.columns())
-    monitor_columns.push_back(monitor_file.add_column({column.name, column.units, column.description}));
-  // The map envelopes (3D) start from the initial state: it defines the initial lake, from
-  // which post tells the runup. The msh point cloud has no elements yet: sample a remeshed
-  // copy (its row is not written; the monitor rows are one per step).
-  if (!run_options.restart && monitors.envelopes()) {
-    solver::ParticleMesh<Dim> initial = simulation.mesh();
-    solver::remesh<Dim>(initial, remesh_settings);
-    (void)monitors.sample(initial, start_time);
+  MonitorTable table(scheme_columns(material_names, Dim));
+  table.add_columns(monitors.columns());
+  const std::size_t material_count = material_names.size();
+  Schedule snapshot_schedule{config.output.snapshot_interval, 0.0};
+  Schedule checkpoint_schedule{config.output.checkpoint_interval, 0.0};
+  solver::output::SnapshotSeries snapshots(run_dir);
+  if (restart) {
+    restore_rows(checkpoint_path, restart->monitors, table);
+    if (monitors.envelope_state().has_value() != restart->envelopes.has_value())
+      throw formats::InputError(problem(checkpoint_path, "",
+                                        "the checkpoint and the case disagree on map envelopes (case.toml changed since "
+                                        "the run started?); run again without --restart"));
+    if (restart->envelopes) {
+      try {
+        monitors.restore_envelopes(*restart->envelopes);
+      } catch (const std::invalid_argument& e) {
+        throw formats::InputError(problem(checkpoint_path, "", std::string("map envelopes: ") + e.what()));
+      }
+    }
+    snapshot_schedule.next = restart->next_snapshot_time;
+    checkpoint_schedule.next = restart->next_checkpoint_time;
+    // Snapshots the interrupted run wrote after its checkpoint go: they are written again.
+    snapshots.resume(restart->time.step);
+  } else {
+    // The initial state, remeshed (the msh point cloud has no elements yet) on a copy: the
+    // simulation remeshes at the start of its first step. Its row is t = 0 of monitors.h5,
+    // and it defines the initial lake of the map envelopes.
+    solver::ParticleMesh<Dim> initial = mesh;
+    remesh(initial);
+    auto row = scheme_row<Dim>(initial_report<Dim>(initial, materials, s.gravity), initial, material_count);
+    const auto values = monitors.sample(initial, 0.0);
+    row.insert(row.end(), values.begin(), values.end());
+    table.append_row(row);
+    snapshot_schedule.passed(0.0);
+    checkpoint_schedule.passed(0.0);
   }
-  const fs::path envelopes_path = run_dir / "envelopes.h5";
-  auto write_envelopes = [&] {
-    if (const auto* maps = monitors.envelopes()) solver::monitors::write_envelopes(envelopes_path, *maps);
+
+  solver::PfemSimulation<Dim> simulation(std::move(mesh), materials, scheme, time, remesh);
+  // Nodes that leave the domain (the rigid nodes' box plus a margin) are removed and their
+  // volume counted (escaped_volume.* columns), rather than flying on until they break a step.
+  solver::EscapeDomain<Dim> escape;
+  escape.enabled = true;
+  simulation.set_escape_domain(escape);
+  if (restart) simulation.resume(restart->time);
+
+  auto write_monitors = [&] {
+    write_output(monitors_path, [&] { table.write(monitors_path); });
+    if (const auto* maps = monitors.envelopes())
+      write_output(envelopes_path, [&] { solver::monitors::write_envelopes(envelopes_path, *maps); });
+  };
+  auto write_snapshot = [&](const solver::ParticleMesh<Dim>& m, double t, long step) {
+    write_output(run_dir / solver::output::snapshot_name(step), [&] { snapshots.write(m, t, step); });
+  };
+  // The whole state between two steps; the outputs it points to are written first, so that
+  // a checkpoint never refers to rows or snapshots that are not on disk.
+  auto write_checkpoint = [&] {
+    write_monitors();
+    solver::checkpoint::Checkpoint<Dim> state;
+    state.mesh = simulation.mesh();
+    state.time = simulation.time_state();
+    state.next_snapshot_time = snapshot_schedule.next;
+    state.snapshots_written = static_cast<long>(snapshots.snapshots().size());
+    state.next_checkpoint_time = checkpoint_schedule.next;
+    state.monitors = rows_of(table);
+    state.envelopes = monitors.envelope_state();
+    write_output(checkpoint_path, [&] { solver::checkpoint::write_checkpoint<Dim>(checkpoint_path, state); });
   };
 
-  const double interval = config.output.snapshot_interval;
-  long next_snapshot = interval > 0.0 ? static_cast<long>(std::floor(start_time / interval + 1e-9)) + 1 : 0;
-  if (!run_options.restart) snapshots.write(simulation.mesh(), start_time, start_step);
+  if (!restart) {
+    write_snapshot(simulation.mesh(), 0.0, 0);
+    write_monitors();
+  }
 
   auto progress = ProgressReporter::on_stderr(options.progress, "run");
   const double span = std::max(time.end_time - start_time, 1e-300);
   auto on_step = [&](const solver::StepReport& r, const solver::ParticleMesh<Dim>& m) {
-    monitor_file.set(columns.time, r.time);
-    monitor_file.set(columns.dt, r.dt);
-    monitor_file.set(columns.iterations, r.scheme.iterations);
-    monitor_file.set(columns.velocity_error, r.scheme.velocity_error);
-    monitor_file.set(columns.pressure_error, r.scheme.pressure_error);
-    monitor_file.set(columns.cutbacks, r.cutbacks);
-    for (std::size_t k = 0; k < columns.volume.size() && k < r.volume_per_material.size(); ++k)
-      monitor_file.set(columns.volume[k], r.volume_per_material[k]);
-    monitor_file.set(columns.kinetic, r.kinetic_energy);
-    monitor_file.set(columns.potential, r.potential_energy);
-    monitor_file.set(columns.max_speed, r.max_speed);
-    std::array<double, 3> lo, hi;
-    fluid_extent(m, lo, hi);
-    for (int d = 0; d < Dim; ++d) {
-      monitor_file.set(columns.extent_min[static_cast<std::size_t>(d)], lo[static_cast<std::size_t>(d)]);
-      monitor_file.set(columns.extent_max[static_cast<std::size_t>(d)], hi[static_cast<std::size_t>(d)]);
-    }
-    monitor_file.set(columns.nodes, static_cast<double>(r.node_count));
-    monitor_file.set(columns.elements, static_cast<double>(r.element_count));
+    auto row = scheme_row<Dim>(r, m, material_count);
     const auto values = monitors.sample(m, r.time);
-    for (std::size_t k = 0; k < values.size() && k < monitor_columns.size(); ++k)
-      monitor_file.set(monitor_columns[k], values[k]);
-    monitor_file.end_row();
-    if (interval > 0.0 && r.time >= next_snapshot * interval - 1e-9 * interval) {
-      snapshots.write(m, r.time, r.step);
-      monitor_file.flush();
-      write_envelopes();
-      next_snapshot = static_cast<long>(std::floor(r.time / interval + 1e-9)) + 1;
+    row.insert(row.end(), values.begin(), values.end());
+    table.append_row(row);
+    spdlog::debug("run: step {} t = {} s dt = {:.3g} s, {} iterations, {} cut-backs", r.step, r.time, r.dt,
+                  r.scheme.iterations, r.cutbacks);
+    if (snapshot_schedule.due(r.time)) {
+      write_snapshot(m, r.time, r.step);
+      snapshot_schedule.passed(r.time);
+      write_monitors();
+    }
+    if (checkpoint_schedule.due(r.time)) {
+      checkpoint_schedule.passed(r.time);
+      write_checkpoint();
     }
     progress.update((r.time - start_time) / span,
                     fmt::format("t={:.4g} s step {} dt={:.2e} s iter {}", r.time, r.step, r.dt, r.scheme.iterations));
-    return true;
+    return !interrupt.requested();
   };
 
   try {
     simulation.run(on_step);
   } catch (const solver::DivergenceError& error) {
     progress.finish("diverged");
-    monitor_file.flush();
-    write_envelopes();
-    solver::output::write_snapshot(checkpoint, simulation.mesh(), simulation.time(), simulation.step_count(),
-                                   solver::output::SnapshotContent::full);
-    spdlog::error("run: {} (checkpoint of the last good step in {})", error.what(), checkpoint.string());
-    return 1;
+    // The simulation is back at the start of the failed step: the last good state.
+    write_checkpoint();
+    spdlog::error("run: {}; the checkpoint of the last good step (t = {} s, step {}) is in {}", error.what(),
+                  simulation.time(), simulation.step_count(), checkpoint_path.string());
+    return exit_code::failure;
+  }
+  write_checkpoint();
+  if (interrupt.requested()) {
+    progress.finish("interrupted");
+    spdlog::error("run: {}: stopped at t = {} s, step {}, checkpoint in {}; continue with `slidewave run --restart {}`",
+                  InterruptGuard::name(interrupt.signal()), simulation.time(), simulation.step_count(),
+                  checkpoint_path.string(), config.case_file.filename().string());
+    return interrupted_exit_code(interrupt.signal());
   }
   progress.finish(fmt::format("t={:.4g} s, {} steps", simulation.time(), simulation.step_count()));
-  monitor_file.flush();
-  write_envelopes();
-  solver::output::write_snapshot(checkpoint, simulation.mesh(), simulation.time(), simulation.step_count(),
-                                 solver::output::SnapshotContent::full);
+  const auto state = simulation.time_state();
+  if (state.escaped_nodes > 0) {
+    // Reported against the initial volume: row 0 of monitors.h5 is the state at t = 0.
+    std::vector<std::string> escaped;
+    for (std::size_t m = 0; m < material_count && m < state.escaped_volume_per_material.size(); ++m) {
+      if (!(state.escaped_volume_per_material[m] > 0.0)) continue;
+      const double initial = table.values("volume." + material_names[m]).front();
+      escaped.push_back(fmt::format("{:.4g} {} of {} ({:.3g}% of its initial volume)", state.escaped_volume_per_material[m],
+                                    Dim == 2 ? "m2" : "m3", material_names[m],
+                                    100.0 * state.escaped_volume_per_material[m] / std::max(initial, 1e-300)));
+    }
+    spdlog::warn("run: {} nodes left the domain and were removed, carrying {} (monitors.h5: escaped_volume.*)",
+                 state.escaped_nodes, fmt::join(escaped, ", "));
+  }
   spdlog::info("run: done at t = {} s after {} steps; {} snapshots in {}", simulation.time(), simulation.step_count(),
                snapshots.snapshots().size(), run_dir.string());
-  return 0;
+  return exit_code::ok;
 }
 
 }  // namespace

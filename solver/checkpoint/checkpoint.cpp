@@ -1,6 +1,5 @@
 #include "solver/checkpoint/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -16,6 +15,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/errors.hpp"
+#include "solver/output/hdf5_file.hpp"
 
 namespace slidewave::solver::checkpoint {
 
@@ -392,28 +392,6 @@ void check_consistent(const fs::path& path, const Checkpoint<Dim>& state) {
       throw refused(path, "inconsistent checkpoint: monitor columns of different lengths");
 }
 
-// The whole image to `path` with write(2): a full disk (ENOSPC) or a size limit (EFBIG) is
-// reported here, by name, and the caller's AtomicFile then removes the temporary.
-void write_bytes(const fs::path& path, const std::vector<char>& bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
-  const char* data = bytes.data();
-  std::size_t left = bytes.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      throw std::runtime_error(fmt::format("write failed after {} of {} bytes: {}", bytes.size() - left, bytes.size(),
-                                           std::strerror(error)));
-    }
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0) throw std::runtime_error(fmt::format("close failed: {}", std::strerror(errno)));
-}
-
 // "N bytes free" for the message of a failed write: the usual cause is a full disk.
 std::string free_space_note(const fs::path& folder) {
   struct statvfs info {};
@@ -448,7 +426,7 @@ void write_checkpoint(const fs::path& path, const Checkpoint<Dim>& state) {
       image = writer.image_and_close();
     }
     formats::atomic_write(path, formats::Overwrite::allow,
-                          [&](const fs::path& temporary) { write_bytes(temporary, image); });
+                          [&](const fs::path& temporary) { output::h5::write_file_bytes(temporary, image); });
   } catch (const formats::InputError&) {
     throw;
   } catch (const std::exception& e) {

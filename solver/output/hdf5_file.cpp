@@ -1,5 +1,10 @@
 #include "solver/output/hdf5_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace slidewave::solver::output::h5 {
@@ -40,19 +45,56 @@ Id open_object(hid_t file, const std::string& path) {
 
 }  // namespace
 
-Writer::Writer(const std::filesystem::path& path) {
+void write_file_bytes(const std::filesystem::path& path, const std::vector<char>& bytes) {
+  const auto fail = [&](const std::string& what, int error) {
+    throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(error));
+  };
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot open for writing", errno);
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      fail("write failed after " + std::to_string(bytes.size() - left) + " of " + std::to_string(bytes.size()) + " bytes",
+           error);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("close failed", errno);
+}
+
+Writer::Writer(const std::filesystem::path& path) : path_(path) {
   silence_hdf5_errors();
   Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "create file properties");
   check(H5Pset_obj_track_times(fcpl, false), "disable timestamps of the root group");
   check(H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), "track link order");
   check(H5Pset_attr_creation_order(fcpl, H5P_CRT_ORDER_TRACKED), "track attribute order");
-  file_ = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, "create " + path.string());
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access properties");
+  check(H5Pset_fapl_core(fapl, 1 << 20, false), "select the in-memory driver");
+  file_ = Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose, "create " + path.string());
   dataset_properties_ = Id(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create dataset properties");
   check(H5Pset_obj_track_times(dataset_properties_, false), "disable dataset timestamps");
   check(H5Pset_attr_creation_order(dataset_properties_, H5P_CRT_ORDER_TRACKED), "track attribute order");
   group_properties_ = Id(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "create group properties");
   check(H5Pset_obj_track_times(group_properties_, false), "disable group timestamps");
   check(H5Pset_link_creation_order(group_properties_, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), "track link order");
+}
+
+void Writer::close() {
+  if (file_ < 0) return;
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + path_.string());
+  const ssize_t size = H5Fget_file_image(file_, nullptr, 0);
+  if (size <= 0) throw std::runtime_error("HDF5: cannot size the image of " + path_.string());
+  std::vector<char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file_, image.data(), image.size()) != size)
+    throw std::runtime_error("HDF5: cannot copy the image of " + path_.string());
+  file_.reset();
+  write_file_bytes(path_, image);
 }
 
 void Writer::write_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data, std::size_t rows,

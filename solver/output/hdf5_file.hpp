@@ -34,12 +34,22 @@ class Id {
 
 void check(herr_t status, const std::string& what);
 
-// A file being written: create() truncates; every object is created without timestamps.
+// Writes `bytes` to `path` (created or truncated) with write(2). Throws std::runtime_error
+// naming the file and the system's reason (ENOSPC: disk full, EFBIG: file-size limit, ...).
+void write_file_bytes(const std::filesystem::path& path, const std::vector<char>& bytes);
+
+// A file being written; every object is created without timestamps. The file is built in
+// memory (HDF5's core driver, no backing store) and close() writes it out with one write
+// loop. Why: when HDF5 itself meets a full disk half-way, its library state is left damaged
+// (a later close or the exit handler crashes); here HDF5 never touches the disk, and a
+// failed write is an ordinary exception (the caller's formats::atomic_write then removes
+// the temporary). Nothing reaches `path` unless close() is called.
 class Writer {
  public:
   explicit Writer(const std::filesystem::path& path);
   hid_t id() const { return file_; }
-  void close() { file_.reset(); }
+  // Writes the file to its path and closes it; throws std::runtime_error on an I/O error.
+  void close();
 
   // Contiguous datasets of shape {rows} (columns == 0) or {rows, columns}.
   void write(const std::string& name, const std::vector<double>& values, std::size_t rows, std::size_t columns = 0);
@@ -57,6 +67,7 @@ class Writer {
  private:
   void write_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data, std::size_t rows,
                  std::size_t columns);
+  std::filesystem::path path_;
   Id file_;
   Id dataset_properties_;
   Id group_properties_;

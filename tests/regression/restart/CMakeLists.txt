@@ -11,3 +11,21 @@ gtest_discover_tests(test_restart_library DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 add_executable(test_interrupt test_interrupt.cpp)
 target_link_libraries(test_interrupt PRIVATE slidewave_cli slidewave_warnings GTest::gtest_main)
 gtest_discover_tests(test_interrupt DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The same on the slidewave executable (run_cli_tests.sh says what each checks): SIGTERM and
+# Ctrl-C at random steps then --restart, damaged checkpoints, divergence, escaping nodes, a
+# write failure and an unwritable run/. Tiny 2D cases: seconds each.
+find_program(H5DUMP h5dump)
+find_program(BASH bash)
+find_program(PYTHON3 python3)
+if(H5DUMP AND BASH AND PYTHON3)
+  foreach(test restart corrupt diverge escape disk_full unwritable)
+    add_test(NAME restart.cli.${test}
+             COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_tests.sh $<TARGET_FILE:slidewave>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/cases ${test})
+    set_tests_properties(restart.cli.${test} PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS: ${test}"
+                         ENVIRONMENT "PATH=${PROJECT_BINARY_DIR}/bin:$ENV{PATH}")
+  endforeach()
+else()
+  message(WARNING "h5dump, bash or python3 not found: the CLI restart tests are skipped (scripts/setup installs hdf5-tools)")
+endif()

@@ -1,12 +1,19 @@
 #!/bin/bash
-# Issue 8's acceptance tests on the slidewave executable, on tiny 2D cases (cases/):
-#   restart   kill `slidewave run` with SIGTERM at random moments (several times), continue
-#             with --restart: every file of run/ equals, byte for byte, the uninterrupted run's
-#   corrupt   a damaged or truncated run/checkpoint.h5: --restart exits 3 naming the file
-#   diverge   dt far too large: exit 1, the message names time, worst node and material, and
-#             the checkpoint of the last good step can be read back
-#   escape    an open flume: the water runs off the floor, the run finishes (exit 0) and
-#             monitors.h5 reports the escaped volume
+# Issue 8's acceptance tests on the slidewave executable, on tiny 2D cases (cases/). Every
+# comparison is between two runs of the same build: they hold for any deterministic solver.
+#   restart     stop `slidewave run` with SIGTERM (once SIGINT) at random steps, twice per
+#               trial, continuing with --restart each time: every file of run/ and of out/
+#               (slidewave post) equals, byte for byte, the uninterrupted run's
+#   corrupt     a damaged or truncated run/checkpoint.h5: --restart exits 3 naming the file
+#   diverge     dt far too large: exit 1, the message names time, worst node and material, and
+#               the checkpoint of the last good step can be read back
+#   escape      an open flume: the water runs off the floor, the run finishes (exit 0) and
+#               monitors.h5 and the log report the escaped volume
+#   disk_full   a write meets a file-size limit (ulimit -f: EFBIG, what a full disk gives as
+#               ENOSPC, without root to mount a tiny file system): exit 1 naming the file,
+#               the files already there unchanged, no temporary left
+#   unwritable  run/ cannot be created (a file is in the way; as non-root also a read-only
+#               folder): exit 1 naming it, before any step
 # usage: run_cli_tests.sh SLIDEWAVE CASES_DIR TEST
 set -u
 slidewave=$1
@@ -43,43 +50,62 @@ last_value() {
 import re, sys
 text = sys.stdin.read()
 data = text[text.index("DATA {"):]
+data = data[:data.index("}")]  # the attributes follow
 numbers = re.findall(r"\):\s*(.*)", data)
 values = [v for line in numbers for v in line.replace(",", " ").split()]
 print(values[-1])'
 }
 
+# Rows of monitors.h5 (its `rows` attribute).
+rows_of() {
+  h5dump -a /rows "$1" | sed -n 's/^ *(0): *//p'
+}
+
+# Starts `slidewave run ARGS...` in the background, sends signal $1 once the step $2 is
+# logged (-vv logs every step), and waits: exit code and the stop message are checked.
+run_and_stop() {
+  local signal=$1 step=$2
+  shift 2
+  "$slidewave" -vv --progress=never run "$@" case.toml 2> stderr.txt &
+  local pid=$!
+  while kill -0 "$pid" 2> /dev/null && ! grep -q "run: step $step t = " stderr.txt; do sleep 0.005; done
+  kill -"$signal" "$pid" 2> /dev/null
+  wait "$pid"
+  local rc=$?
+  local expected=$((128 + $(kill -l "$signal")))
+  [ "$rc" -eq "$expected" ] || { tail -5 stderr.txt; fail "a run stopped by SIG$signal exits $expected, got $rc"; }
+  grep -q "SIG$signal: stopped at t = " stderr.txt || { tail -5 stderr.txt; fail "no message about SIG$signal"; }
+  echo "  SIG$signal at step $step: $(grep -o 'stopped at t = [^,]*, step [0-9]*' stderr.txt)"
+}
+
 case $test in
 restart)
   setup tiny
-  start=$(date +%s.%N)
   "$slidewave" -q run case.toml || fail "uninterrupted run"
-  seconds=$(python3 -c "import time; print(max(time.time() - $start, 0.5))")
+  "$slidewave" -q post case.toml || fail "post of the uninterrupted run"
   mv run reference
+  mv out reference_out
   ls reference/checkpoint.h5 > /dev/null || fail "no checkpoint at the end of the run"
-  interrupted=0
-  for trial in 1 2 3 4 5; do
-    rm -rf run
-    # A random moment between 10% and 90% of the run's duration: a random step.
-    delay=$(python3 -c "import random; print(round(random.uniform(0.1, 0.9) * $seconds, 3))")
-    "$slidewave" -q run case.toml 2> stderr.txt &
-    pid=$!
-    sleep "$delay"
-    kill -TERM "$pid" 2> /dev/null
-    wait "$pid"
-    rc=$?
-    if [ "$rc" -eq 0 ]; then
-      echo "trial $trial: the run ended before SIGTERM at $delay s"
-      continue
-    fi
-    [ "$rc" -eq 143 ] || { cat stderr.txt; fail "an interrupted run exits 143 (128 + SIGTERM), got $rc"; }
-    grep -q "SIGTERM" stderr.txt || { cat stderr.txt; fail "no message about the signal"; }
-    echo "trial $trial: SIGTERM after $delay s: $(grep -o 'stopped at t = [^,]*, step [0-9]*' stderr.txt)"
-    "$slidewave" -q run --restart case.toml || fail "restart after SIGTERM at $delay s"
+  steps=$(($(rows_of reference/monitors.h5) - 1))  # row 0 is t = 0
+  [ "$steps" -ge 30 ] || fail "only $steps steps: too few to stop at random steps"
+  for trial in 1 2 3; do
+    rm -rf run out
+    # Two random steps, the second after the first, both well before the end.
+    read -r first second <<< "$(python3 -c "
+import random
+a = random.randint(2, $steps // 2)
+print(a, random.randint(a + 2, $steps * 9 // 10))")"
+    echo "trial $trial:"
+    signal=TERM
+    [ "$trial" -eq 1 ] && signal=INT  # Ctrl-C once
+    run_and_stop "$signal" "$first"
+    run_and_stop TERM "$second" --restart
+    "$slidewave" -q run --restart case.toml || fail "restart after the second SIGTERM"
+    "$slidewave" -q post case.toml || fail "post of the restarted run"
     same_runs reference run
-    interrupted=$((interrupted + 1))
+    same_runs reference_out out
   done
-  [ "$interrupted" -ge 2 ] || fail "only $interrupted of 5 runs were interrupted: the case runs too fast to test"
-  echo "restart: $interrupted interrupted runs continued to files identical to the uninterrupted run's"
+  echo "restart: 3 runs stopped twice each continued to run/ and out/ identical to the uninterrupted run's"
   ;;
 corrupt)
   setup tiny
@@ -115,13 +141,19 @@ diverge)
   grep -q "(water) at (" stderr.txt || fail "the message names the worst node's material and position"
   grep -q "checkpoint" stderr.txt || fail "the message points to the checkpoint"
   [ -f run/checkpoint.h5 ] || fail "no checkpoint of the last good step"
+  # The monitors end at the last good step, and they are complete up to it.
+  step=$(grep -o "diverged at t = [^ ]* s (step [0-9]*" stderr.txt | grep -o "[0-9]*$")
+  [ "$(rows_of run/monitors.h5)" -eq "$step" ] || fail "monitors.h5 must hold t = 0 and the $((step - 1)) good steps"
   "$slidewave" -q run --restart case.toml 2> stderr.txt
   rc=$?
   [ "$rc" -eq 1 ] || { cat stderr.txt; fail "the checkpoint reads back (and diverges again: exit 1), got $rc"; }
   ;;
 escape)
   setup open_flume
-  "$slidewave" -q run case.toml || fail "the open-flume run must finish"
+  "$slidewave" run case.toml 2> stderr.txt || { cat stderr.txt; fail "the open-flume run must finish"; }
+  grep -q "nodes left the domain and were removed, carrying .* of water" stderr.txt ||
+    { cat stderr.txt; fail "the log reports the escaped volume"; }
+  cat stderr.txt
   escaped=$(last_value run/monitors.h5 /escaped_volume.water) || fail "no escaped_volume.water column"
   initial=$(h5dump -d /volume.water -w 0 run/monitors.h5 | python3 -c '
 import re, sys
@@ -130,6 +162,50 @@ print(re.findall(r"\(0\):\s*([^,\s]+)", text[text.index("DATA {"):])[0])')
   echo "escape: escaped volume $escaped m2 of a column of $initial m2"
   python3 -c "import sys; sys.exit(0 if float('$escaped') > 0.2 * float('$initial') else 1)" ||
     fail "at least a fifth of the water must have left the open flume"
+  ;;
+disk_full)
+  setup tiny
+  "$slidewave" -q run --end-time 0.1 case.toml || fail "first run"
+  cp -a run before
+  # The restart's first snapshot is small and passes; the monitors (~200 kB) do not.
+  (
+    trap '' XFSZ
+    ulimit -f 64
+    exec "$slidewave" -q run --restart case.toml
+  ) 2> stderr.txt
+  rc=$?
+  cat stderr.txt
+  [ "$rc" -eq 1 ] || fail "a write failure exits 1, got $rc"
+  grep -q "cannot write .*run/monitors.h5" stderr.txt || fail "the message names the file"
+  grep -q "File too large" stderr.txt || fail "the message gives the system's reason"
+  leftovers=$(find run -name '.*' -type f)
+  [ -z "$leftovers" ] || fail "temporaries left: $leftovers"
+  for f in checkpoint.h5 monitors.h5; do
+    cmp -s before/$f run/$f || fail "run/$f changed although the write failed"
+  done
+  for f in $(find run -name '*.h5'); do h5dump -H "$f" > /dev/null || fail "$f is not a complete HDF5 file"; done
+  "$slidewave" -q run --restart case.toml || fail "the kept checkpoint restarts once space is back"
+  ;;
+unwritable)
+  setup tiny
+  touch run
+  "$slidewave" -q run case.toml 2> stderr.txt
+  rc=$?
+  cat stderr.txt
+  [ "$rc" -eq 1 ] || fail "run/ not creatable: exit 1, got $rc"
+  grep -q "cannot write the run's outputs in .*run" stderr.txt || fail "the message names run/"
+  rm run
+  if [ "$(id -u)" -ne 0 ]; then  # root writes in read-only folders
+    mkdir run
+    chmod 555 run
+    "$slidewave" -q run case.toml 2> stderr.txt
+    rc=$?
+    chmod 755 run
+    cat stderr.txt
+    [ "$rc" -eq 1 ] || fail "read-only run/: exit 1, got $rc"
+    grep -q "Permission denied" stderr.txt || fail "the message gives the reason"
+    [ -z "$(find run -type f)" ] || fail "files written in a read-only run/"
+  fi
   ;;
 *)
   fail "unknown test $test"

@@ -87,3 +87,9 @@ slidewave_cli_test(cli.verbose_adds_information 0 ${here}
   ARGS -v validate good_cases/nested/deeper/case.toml EXPECT "info: good_cases" REJECT "debug:")
 slidewave_cli_test(cli.very_verbose_adds_debugging 0 ${here}
   ARGS validate -vv good_cases/nested/deeper/case.toml EXPECT "info: good_cases" "debug: case folder")
+
+# run_command_line twice in one process (no global logger left behind).
+add_executable(cli_command_line_twice_test command_line_twice_test.cpp)
+target_compile_definitions(cli_command_line_twice_test PRIVATE SLIDEWAVE_CLI_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(cli_command_line_twice_test PRIVATE slidewave_cli GTest::gtest_main slidewave_warnings)
+gtest_discover_tests(cli_command_line_twice_test TEST_PREFIX cli.)

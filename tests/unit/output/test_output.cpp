@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -10,13 +11,14 @@
 #include "formats/errors.hpp"
 #include "sample_meshes.hpp"
 #include "solver/output/hdf5_file.hpp"
-#include "solver/output/monitor_file.hpp"
+#include "solver/monitors/monitor_table.hpp"
 #include "solver/output/snapshot_series.hpp"
 
 namespace slidewave {
 namespace {
 
 namespace out = solver::output;
+namespace mon = solver::monitors;
 
 std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("slidewave_test_output_" + std::to_string(::getpid())) / name;
@@ -204,33 +206,31 @@ TEST(SnapshotSeries, ResumeDropsSnapshotsPastTheCheckpointAndContinuesIdenticall
   expect_same_folders(straight, resumed);
 }
 
-TEST(MonitorFile, ColumnsRowsUnitsAndNaNForUnsetValues) {
+TEST(MonitorTable, ColumnsRowsUnitsAndChunkedLayout) {
   const auto dir = fresh_dir("monitors");
-  out::MonitorFile m(dir / "monitors.h5");
-  const auto time = m.add_column({"time", "s", "simulated time"});
-  m.add_column({"volume.water", "m3", "volume of water elements"});
-  EXPECT_EQ(m.add_column({"time", "s", "again"}), time);
-  m.set("time", 0.1);
-  m.set("volume.water", 2.0);
-  m.end_row();
-  m.set(time, 0.2);  // volume not set this step
-  m.end_row();
-  m.add_column({"probe.P1.eta", "m", "water surface at P1"});  // added late: NaN before
+  mon::MonitorTable m;
+  EXPECT_EQ(m.add_column({"time", "s", "simulated time"}), 0u);
+  m.add_columns({{"volume.water", "m3", "volume of water elements"}, {"probe.P1.eta", "m", "water surface at P1"}});
+  EXPECT_THROW(m.add_column({"time", "s", "again"}), std::invalid_argument) << "a column declared twice";
+  EXPECT_THROW(m.add_column({"a/b", "1", ""}), std::invalid_argument) << "'/' would make an HDF5 group";
+  m.append_row({0.1, 2.0, std::numeric_limits<double>::quiet_NaN()});
+  m.append_row({0.2, 2.1, 6.0});
   m.append_row({0.3, 2.5, 7.0});
-  m.flush();
-  const auto back = out::MonitorFile::read(dir / "monitors.h5");
+  EXPECT_THROW(m.add_column({"late", "1", ""}), std::logic_error) << "columns come before rows";
+  m.write(dir / "monitors.h5");
+  const auto back = mon::MonitorTable::read(dir / "monitors.h5");
   ASSERT_EQ(back.rows(), 3u);
   ASSERT_EQ(back.columns().size(), 3u);
   EXPECT_EQ(back.columns()[1].name, "volume.water") << "columns keep their creation order";
   EXPECT_EQ(back.columns()[1].units, "m3");
   EXPECT_EQ(back.columns()[2].description, "water surface at P1");
   EXPECT_EQ(back.values("time"), (std::vector<double>{0.1, 0.2, 0.3}));
-  EXPECT_TRUE(std::isnan(back.values("volume.water")[1]));
   EXPECT_TRUE(std::isnan(back.values("probe.P1.eta")[0]));
   EXPECT_EQ(back.values("probe.P1.eta")[2], 7.0);
   // Chunked with unlimited size, so that tools can extend it.
   hsize_t dims[1], max_dims[1];
   out::h5::Reader r(dir / "monitors.h5");
+  EXPECT_EQ(r.text_attribute("/", "format"), "slidewave monitors");
   out::h5::Id set(H5Dopen2(r.id(), "time", H5P_DEFAULT), H5Dclose, "open time");
   out::h5::Id space(H5Dget_space(set), H5Sclose, "space");
   H5Sget_simple_extent_dims(space, dims, max_dims);
@@ -239,38 +239,38 @@ TEST(MonitorFile, ColumnsRowsUnitsAndNaNForUnsetValues) {
   EXPECT_THROW(m.append_row({1.0}), std::invalid_argument);
 }
 
-TEST(MonitorFile, RestartFromACheckpointWritesTheSameBytes) {
+TEST(MonitorTable, RestartFromACheckpointWritesTheSameBytes) {
   const auto dir = fresh_dir("monitor_restart");
-  const auto fill = [](out::MonitorFile& m, int from, int to) {
+  const auto fill = [](mon::MonitorTable& m, int from, int to) {
     for (int step = from; step < to; ++step) m.append_row({step * 1e-3, 1.0 + std::sin(step), static_cast<double>(step % 7)});
   };
-  out::MonitorFile straight(dir / "straight.h5");
+  mon::MonitorTable straight;
   for (const char* name : {"time", "volume.water", "iterations"}) straight.add_column({name, "1", ""});
   fill(straight, 0, 3000);
-  straight.flush();
-  // A run that flushed at step 2000 and was killed at step 2500, restarted from the
-  // checkpoint of step 1500.
-  out::MonitorFile killed(dir / "restarted.h5");
+  straight.write(dir / "straight.h5");
+  // A run that wrote its monitors at step 2000 and was killed at step 2500, restarted from
+  // the rows of step 1500.
+  mon::MonitorTable killed;
   for (const char* name : {"time", "volume.water", "iterations"}) killed.add_column({name, "1", ""});
   fill(killed, 0, 2000);
-  killed.flush();
-  auto restarted = out::MonitorFile::read(dir / "restarted.h5");
+  killed.write(dir / "restarted.h5");
+  auto restarted = mon::MonitorTable::read(dir / "restarted.h5");
   restarted.truncate(1500);
   fill(restarted, 1500, 3000);
-  restarted.flush();
+  restarted.write(dir / "restarted.h5");
   EXPECT_TRUE(bytes_of(dir / "straight.h5") == bytes_of(dir / "restarted.h5"));
 }
 
-TEST(MonitorFile, CorruptFilesAreRefusedWithTheirName) {
+TEST(MonitorTable, CorruptFilesAreRefusedWithTheirName) {
   const auto dir = fresh_dir("monitor_corrupt");
-  out::MonitorFile m(dir / "monitors.h5");
+  mon::MonitorTable m;
   m.add_column({"time", "s", ""});
   for (int i = 0; i < 100; ++i) m.append_row({i * 0.1});
-  m.flush();
+  m.write(dir / "monitors.h5");
   const std::string bytes = bytes_of(dir / "monitors.h5");
   std::ofstream(dir / "cut.h5", std::ios::binary) << bytes.substr(0, bytes.size() - 500);
-  EXPECT_THROW(out::MonitorFile::read(dir / "cut.h5"), formats::InputError);
-  EXPECT_THROW(out::MonitorFile::read(dir / "absent.h5"), formats::InputError);
+  EXPECT_THROW(mon::MonitorTable::read(dir / "cut.h5"), formats::InputError);
+  EXPECT_THROW(mon::MonitorTable::read(dir / "absent.h5"), formats::InputError);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "sample_meshes.hpp"
-#include "solver/output/monitor_file.hpp"
+#include "solver/monitors/monitor_table.hpp"
 #include "solver/output/snapshot_series.hpp"
 
 using namespace slidewave;
@@ -12,7 +12,7 @@ using namespace slidewave;
 template <int Dim>
 void write_run(const std::filesystem::path& dir, int n) {
   solver::output::SnapshotSeries series(dir);
-  solver::output::MonitorFile monitors(dir / "monitors.h5");
+  solver::monitors::MonitorTable monitors;
   monitors.add_column({"time", "s", "simulated time at the end of the step"});
   for (int k = 0; k < 3; ++k) {
     const auto mesh = test::sample_mesh<Dim>(n + k, 11u + static_cast<unsigned>(k), 0.1 * k);
@@ -23,7 +23,7 @@ void write_run(const std::filesystem::path& dir, int n) {
     for (const auto& v : mesh.nodes.v) vmax = std::max(vmax, v[0]);
     std::cout << Dim << " " << 0.05 * k << " " << mesh.nodes.size() << " " << mesh.elements.size() << " " << vmax << "\n";
   }
-  monitors.flush();
+  monitors.write(dir / "monitors.h5");
 }
 
 int main(int argc, char** argv) {

@@ -343,6 +343,12 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     // Snapshots the interrupted run wrote after its checkpoint go: they are written again.
     snapshots.resume(restart->time.step);
   } else {
+    // A fresh run replaces the previous run's (--overwrite): its snapshots would otherwise
+    // stay listed in run/snapshots/, and its checkpoint would be taken by a later --restart
+    // if this run were killed before its first one.
+    snapshots.resume(-1);
+    std::error_code ignored;
+    fs::remove(checkpoint_path, ignored);
     // The initial state, remeshed (the msh point cloud has no elements yet) on a copy: the
     // simulation remeshes at the start of its first step. Its row is t = 0 of monitors.h5,
     // and it defines the initial lake of the map envelopes.

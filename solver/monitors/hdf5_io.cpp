@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "formats/atomic_file.hpp"
+#include "solver/output/hdf5_file.hpp"
+
 namespace slidewave::solver::monitors::h5 {
 
 namespace {
@@ -27,24 +30,6 @@ class Handle {
 
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
-}
-
-void write_text_attribute(hid_t object, const std::string& name, const std::string& text) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
-  check(H5Tset_size(type, std::max<std::size_t>(text.size(), 1)), "size string type");
-  check(H5Tset_strpad(type, H5T_STR_NULLPAD), "pad string type");
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create scalar space");
-  Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-              "create attribute " + name);
-  std::string padded = text.empty() ? std::string(1, '\0') : text;
-  check(H5Awrite(attr, type, padded.data()), "write attribute " + name);
-}
-
-void write_number_attribute(hid_t object, const std::string& name, double value) {
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create scalar space");
-  Handle attr(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-              "create attribute " + name);
-  check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
 }
 
 std::string read_text_attribute(hid_t object, const char* name) {
@@ -126,34 +111,25 @@ double File::attribute(const std::string& name) const {
   throw std::runtime_error("HDF5 file has no attribute '" + name + "'");
 }
 
+// Through the run outputs' writer (solver/output/hdf5_file.hpp): built in memory, written
+// under a temporary name and renamed, so that a full disk leaves the previous file whole.
 void write(const std::filesystem::path& path, const File& file) {
-  const std::filesystem::path part = path.string() + ".part";
-  {
-    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "create file property list");
-    check(H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), "track order");
-    check(H5Pset_attr_creation_order(fcpl, H5P_CRT_ORDER_TRACKED), "track attribute order");
-    check(H5Pset_obj_track_times(fcpl, false), "disable root timestamps");
-    Handle h5(H5Fcreate(part.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, "create " + part.string());
-    for (const auto& [name, value] : file.attributes) write_number_attribute(h5, name, value);
-    for (const auto& [name, text] : file.text_attributes) write_text_attribute(h5, name, text);
-    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create dataset property list");
-    check(H5Pset_obj_track_times(dcpl, false), "disable dataset timestamps");
+  formats::atomic_write(path, formats::Overwrite::allow, [&](const std::filesystem::path& temporary) {
+    output::h5::Writer w(temporary);
+    for (const auto& [name, value] : file.attributes) w.attribute("/", name, value);
+    for (const auto& [name, text] : file.text_attributes) w.attribute("/", name, text);
     for (const auto& d : file.datasets) {
-      std::vector<hsize_t> dims(d.shape.begin(), d.shape.end());
-      Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
-                   "create dataspace of " + d.name);
-      Handle set(H5Dcreate2(h5, d.name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
-                 "create dataset " + d.name);
-      if (!d.values.empty())
-        check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.values.data()),
-              "write dataset " + d.name);
-      if (!d.units.empty()) write_text_attribute(set, "units", d.units);
-      if (!d.description.empty()) write_text_attribute(set, "description", d.description);
+      if (d.shape.size() == 1)
+        w.write(d.name, d.values, d.shape[0]);
+      else if (d.shape.size() == 2)
+        w.write(d.name, d.values, d.shape[0], d.shape[1]);
+      else
+        throw std::invalid_argument("h5::write: dataset " + d.name + " is neither 1D nor 2D");
+      if (!d.units.empty()) w.attribute(d.name, "units", d.units);
+      if (!d.description.empty()) w.attribute(d.name, "description", d.description);
     }
-  }
-  std::error_code ec;
-  std::filesystem::rename(part, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + part.string() + " to " + path.string() + ": " + ec.message());
+    w.close();
+  });
 }
 
 File read(const std::filesystem::path& path) {

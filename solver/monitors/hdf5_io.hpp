@@ -28,7 +28,7 @@ struct File {
   double attribute(const std::string& name) const;  // throws std::runtime_error when absent
 };
 
-// Writes `file` to `path` through `path` + ".part" and a rename.
+// Writes `file` to `path` atomically (formats::atomic_write), built in memory first.
 void write(const std::filesystem::path& path, const File& file);
 // Reads every float dataset of the root group, and the root attributes.
 File read(const std::filesystem::path& path);

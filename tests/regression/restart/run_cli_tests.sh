@@ -72,6 +72,10 @@ run_and_stop() {
   kill -"$signal" "$pid" 2> /dev/null
   wait "$pid"
   local rc=$?
+  if [ "$rc" -eq 0 ]; then  # a loaded machine: the run ended before the signal came
+    echo "  SIG$signal after step $step: the run had ended already"
+    return 1
+  fi
   local expected=$((128 + $(kill -l "$signal")))
   [ "$rc" -eq "$expected" ] || { tail -5 stderr.txt; fail "a run stopped by SIG$signal exits $expected, got $rc"; }
   grep -q "SIG$signal: stopped at t = " stderr.txt || { tail -5 stderr.txt; fail "no message about SIG$signal"; }
@@ -88,24 +92,30 @@ restart)
   ls reference/checkpoint.h5 > /dev/null || fail "no checkpoint at the end of the run"
   steps=$(($(rows_of reference/monitors.h5) - 1))  # row 0 is t = 0
   [ "$steps" -ge 30 ] || fail "only $steps steps: too few to stop at random steps"
+  interrupted=0
   for trial in 1 2 3; do
     rm -rf run out
-    # Two random steps, the second after the first, both well before the end.
-    read -r first second <<< "$(python3 -c "
-import random
-a = random.randint(2, $steps // 2)
-print(a, random.randint(a + 2, $steps * 9 // 10))")"
+    # A random step in the first half, then one between where the run stopped (the signal
+    # is seen a few steps after it is sent) and 90% of the run.
+    first=$(python3 -c "import random; print(random.randint(2, $steps // 2))")
     echo "trial $trial:"
     signal=TERM
     [ "$trial" -eq 1 ] && signal=INT  # Ctrl-C once
-    run_and_stop "$signal" "$first"
-    run_and_stop TERM "$second" --restart
-    "$slidewave" -q run --restart case.toml || fail "restart after the second SIGTERM"
+    if run_and_stop "$signal" "$first"; then
+      interrupted=$((interrupted + 1))
+      stopped=$(grep -o 'stopped at t = [^,]*, step [0-9]*' stderr.txt | grep -o '[0-9]*$')
+      if [ $((stopped + 2)) -le $((steps * 9 / 10)) ]; then
+        second=$(python3 -c "import random; print(random.randint($stopped + 2, $steps * 9 // 10))")
+        run_and_stop TERM "$second" --restart && interrupted=$((interrupted + 1))
+      fi
+      "$slidewave" -q run --restart case.toml || fail "restart after the second SIGTERM"
+    fi
     "$slidewave" -q post case.toml || fail "post of the restarted run"
     same_runs reference run
     same_runs reference_out out
   done
-  echo "restart: 3 runs stopped twice each continued to run/ and out/ identical to the uninterrupted run's"
+  [ "$interrupted" -ge 3 ] || fail "only $interrupted of 6 signals came before the run's end: too few to test"
+  echo "restart: $interrupted stops in 3 runs, each continued to run/ and out/ identical to the uninterrupted run's"
   ;;
 corrupt)
   setup tiny

@@ -60,11 +60,12 @@ slidewave_cli_test(cli.version 0 ${here} ARGS --version EXPECT "slidewave ${PROJ
 # --help explains every option, of the program and of each subcommand.
 set(common_options -v,--verbose -q,--quiet --log-level --progress --overwrite)
 slidewave_cli_test(cli.help 0 ${here} ARGS --help
-  EXPECT ${common_options} --version validate prep run post info "Exit codes")
+  EXPECT ${common_options} --version validate prep run post info "Exit codes" "130 / 143")
 foreach(sub validate prep post)
   slidewave_cli_test(cli.help_${sub} 0 ${here} ARGS ${sub} --help EXPECT ${common_options} "CASE.toml")
 endforeach()
-slidewave_cli_test(cli.help_run 0 ${here} ARGS run --help EXPECT ${common_options} --restart --end-time --threads)
+slidewave_cli_test(cli.help_run 0 ${here} ARGS run --help
+  EXPECT ${common_options} --restart --end-time --threads checkpoint_interval "130 stopped by Ctrl-C" "143 stopped by SIGTERM")
 slidewave_cli_test(cli.help_info 0 ${here} ARGS info --help EXPECT ${common_options} --json FILE)
 
 include(GoogleTest)

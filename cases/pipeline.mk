@@ -72,8 +72,9 @@ validate-partial:
 # For scripts/validation_report.py: the resolution folder, then why it is not run (empty
 # when it is expected to finish).
 validate-plan:
-	@echo '$(R)'
-	@echo '$(NOT_RUN_$(RES))'
+	$(info $(R))
+	$(info $(NOT_RUN_$(RES)))
+	@:
 
 clean:
 	rm -rf $(R) out

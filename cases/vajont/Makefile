@@ -10,14 +10,18 @@
 # (`make validate` at the top runs the default; NOT_RUN_* say why the others are not run).
 RESOLUTIONS := demo medium paper
 RES ?= demo
-# dt = 0.1 s: the cheapest event second with the solver at this commit (CPU per step grows
-# with dt: 0.74 s at 0.025, 1.15 s at 0.1, 18 s at 0.25 with 2 threads), far below the CFL
-# limit of 60 m cells (about 1 s at 30 m/s).
+# dt = 0.25 s: with one thread a step costs about the same CPU whatever dt (0.74 s at 0.025,
+# 0.58 s at 0.1, 0.60 s at 0.2, 0.64 s at 0.25; 60 m mesh, 10 iterations every step at this
+# commit), so the largest step the flow allows makes the cheapest event: 400 steps for 100 s.
+# The CFL limit of 60 m cells is about 1 s at 30 m/s (the run cuts dt where the flow is faster).
 VARIANT_demo := mesh.size=60 mesh.part_size.landslide=60 mesh.part_size.water=60 \
-  mesh.part_size.terrain=120 solver.dt=0.1 solver.threads=2 output.raster_resolution=40
+  mesh.part_size.terrain=120 solver.dt=0.25 solver.threads=2 output.raster_resolution=40
 VARIANT_medium :=
 VARIANT_paper := mesh.size=10 mesh.part_size.landslide=10 mesh.part_size.water=10 \
   mesh.part_size.terrain=20 solver.dt=0.02 output.raster_resolution=10 output.snapshot_interval=2
+# Why `make validate` at the top does not run these (measured with the solver of commit ec782af, one thread):
+NOT_RUN_medium := 20 m, 52 388 nodes: the first 2 steps (0.1 s of event) took 82 s of CPU and 1.45 GB, so the 100 s (2 000 steps at dt = 0.05 s) would take about 20 h of CPU on this machine
+NOT_RUN_paper := 10 m, about 8 times the medium's nodes: not attempted on this machine (the medium already needs about 20 h)
 INPUTS := ../../data/vajont/dem.tif ../../data/vajont/failure_surface.tif ../../data/vajont/dam.geojson
 VALIDATE := validate.py
 

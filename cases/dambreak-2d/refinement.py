@@ -64,8 +64,9 @@ def shrinks(rows, key):
 
 def main():
     rows = sorted((measure(res) for res in sys.argv[1:]), key=lambda r: -r["h_m"])
-    verdict = {key: shrinks(rows, key) for key in ("front_max_error", "front_rms_error", "volume_drift_T3",
-                                                   "volume_drift_run")}
+    # The whole-run drifts cover different durations when a run stops early or is shorter
+    # (fine): only the drifts until T = 3 compare like with like.
+    verdict = {key: shrinks(rows, key) for key in ("front_max_error", "front_rms_error", "volume_drift_T3")}
     out = os.path.join(HERE, "out")
     os.makedirs(out, exist_ok=True)
     text = table(rows) + "\n\nShrinks with h: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in verdict.items())

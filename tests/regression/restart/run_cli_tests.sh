@@ -3,7 +3,8 @@
 # comparison is between two runs of the same build: they hold for any deterministic solver.
 #   restart     stop `slidewave run` with SIGTERM (once SIGINT) at random steps, twice per
 #               trial, continuing with --restart each time: every file of run/ and of out/
-#               (slidewave post) equals, byte for byte, the uninterrupted run's
+#               (slidewave post) equals, byte for byte, the uninterrupted run's; then once
+#               SIGKILL, after which the restart goes on from the last periodic checkpoint
 #   corrupt     a damaged or truncated run/checkpoint.h5: --restart exits 3 naming the file
 #   diverge     dt far too large: exit 1, the message names time, worst node and material, and
 #               the checkpoint of the last good step can be read back
@@ -78,6 +79,10 @@ run_and_stop() {
   fi
   local expected=$((128 + $(kill -l "$signal")))
   [ "$rc" -eq "$expected" ] || { tail -5 stderr.txt; fail "a run stopped by SIG$signal exits $expected, got $rc"; }
+  if [ "$signal" = KILL ]; then  # no chance to write anything
+    echo "  SIGKILL at step $step"
+    return 0
+  fi
   grep -q "SIG$signal: stopped at t = " stderr.txt || { tail -5 stderr.txt; fail "no message about SIG$signal"; }
   echo "  SIG$signal at step $step: $(grep -o 'stopped at t = [^,]*, step [0-9]*' stderr.txt)"
 }
@@ -114,6 +119,29 @@ restart)
     same_runs reference run
     same_runs reference_out out
   done
+  # SIGKILL leaves no time for a checkpoint: the restart continues from the last periodic
+  # one ([output] checkpoint_interval = 0.1 s), the outputs written after it by the killed
+  # run are written again, and the result is still the uninterrupted run's.
+  rm -rf run out
+  first_checkpoint=$(h5dump -d /time -w 0 reference/monitors.h5 | python3 -c '
+import re, sys
+text = sys.stdin.read()
+data = text[text.index("DATA {"):]
+data = data[:data.index("}")]
+times = [float(v) for line in re.findall(r"\):\s*(.*)", data) for v in line.replace(",", " ").split()]
+print(next(row for row, t in enumerate(times) if t >= 0.1 - 1e-9))')
+  kill_step=$(python3 -c "import random; print(random.randint($first_checkpoint + 3, $steps * 9 // 10))")
+  echo "first periodic checkpoint at step $first_checkpoint:"
+  if run_and_stop KILL "$kill_step"; then
+    "$slidewave" -v run --restart case.toml 2> stderr.txt || { cat stderr.txt; fail "restart after SIGKILL"; }
+    from=$(grep -o "from t = [^ ]* s (step [0-9]*" stderr.txt | grep -o "[0-9]*$")
+    [ -n "$from" ] && [ "$from" -ge "$first_checkpoint" ] && [ "$from" -le "$kill_step" ] ||
+      { cat stderr.txt; fail "the restart after SIGKILL starts from a periodic checkpoint (step $first_checkpoint or later)"; }
+    "$slidewave" -q post case.toml || fail "post of the run restarted after SIGKILL"
+    same_runs reference run
+    same_runs reference_out out
+    echo "  restarted from the checkpoint of step $from: identical"
+  fi
   [ "$interrupted" -ge 3 ] || fail "only $interrupted of 6 signals came before the run's end: too few to test"
   echo "restart: $interrupted stops in 3 runs, each continued to run/ and out/ identical to the uninterrupted run's"
   ;;

@@ -1,5 +1,7 @@
 #include "solver/linalg/linear_solver.hpp"
 
+#include "solver/linalg/amg.hpp"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
@@ -69,6 +71,69 @@ class Cholmod final : public LinearSolver {
   Eigen::CholmodSupernodalLLT<ColumnMajor, Eigen::Upper> solver_;
 };
 
+// Preconditioned conjugate gradients with an AMG V-cycle. Own loop rather than Eigen's CG:
+// Eigen's preconditioner concept copies the matrix at factorize(), and the AMG needs the
+// block size. The dot products are Eigen's (serial, so the results do not depend on the
+// thread count); the matrix-vector products run on all OpenMP threads (row-major storage).
+class AmgCg final : public LinearSolver {
+ public:
+  explicit AmgCg(const SolverSettings& settings) : settings_(settings) {
+    amg_settings_.block = settings.block;
+  }
+  void analyze(const SparseMatrix&) override { preconditioned_ = false; }
+  void factorize(const SparseMatrix& matrix) override {
+    matrix_ = &matrix;
+    if (preconditioned_ && settings_.reuse_preconditioner) {
+      amg_.update_finest(matrix);
+    } else {
+      amg_.setup(matrix, amg_settings_);
+      preconditioned_ = true;
+    }
+  }
+  SolveStats solve(const Vector& rhs, Vector& x) override {
+    SolveStats stats;
+    const SparseMatrix& A = *matrix_;
+    if (x.size() != rhs.size()) x.setZero(rhs.size());
+    const double rhs_norm = rhs.norm();
+    if (!(rhs_norm > 0.0)) {
+      x.setZero();
+      return stats;
+    }
+    Vector r = rhs - A * x, z(rhs.size()), p, Ap(rhs.size());
+    const double target = settings_.tolerance * rhs_norm;
+    double r_norm = r.norm();
+    amg_.apply(r, z);
+    p = z;
+    double rz = r.dot(z);
+    while (r_norm > target && stats.iterations < settings_.max_iterations) {
+      Ap.noalias() = A * p;
+      const double pAp = p.dot(Ap);
+      if (!(pAp > 0.0)) break;  // not SPD, or breakdown: reported as a failure below
+      const double alpha = rz / pAp;
+      x += alpha * p;
+      r -= alpha * Ap;
+      r_norm = r.norm();
+      ++stats.iterations;
+      if (r_norm <= target) break;
+      amg_.apply(r, z);
+      const double rz_next = r.dot(z);
+      p = z + (rz_next / rz) * p;
+      rz = rz_next;
+    }
+    stats.relative_residual = r_norm / rhs_norm;
+    stats.success = r_norm <= target && x.allFinite();
+    return stats;
+  }
+  std::string name() const override { return "cg_amg"; }
+
+ private:
+  SolverSettings settings_;
+  AmgSettings amg_settings_;
+  SmoothedAggregationAmg amg_;
+  const SparseMatrix* matrix_ = nullptr;
+  bool preconditioned_ = false;
+};
+
 }  // namespace
 
 std::unique_ptr<LinearSolver> make_linear_solver(const SolverSettings& settings) {
@@ -80,6 +145,8 @@ std::unique_ptr<LinearSolver> make_linear_solver(const SolverSettings& settings)
           settings, "cg_ic");
     case SolverKind::cholmod:
       return std::make_unique<Cholmod>();
+    case SolverKind::cg_amg:
+      return std::make_unique<AmgCg>(settings);
   }
   throw std::invalid_argument("unknown linear solver kind");
 }
@@ -88,7 +155,8 @@ SolverKind solver_kind_from_name(const std::string& name) {
   if (name == "cg_jacobi") return SolverKind::cg_jacobi;
   if (name == "cg_ic") return SolverKind::cg_incomplete_cholesky;
   if (name == "cholmod") return SolverKind::cholmod;
-  throw std::invalid_argument("unknown linear solver '" + name + "' (expected cg_jacobi, cg_ic or cholmod)");
+  if (name == "cg_amg") return SolverKind::cg_amg;
+  throw std::invalid_argument("unknown linear solver '" + name + "' (expected cg_jacobi, cg_ic, cholmod or cg_amg)");
 }
 
 }  // namespace slidewave::solver::linalg

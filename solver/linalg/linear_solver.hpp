@@ -18,12 +18,20 @@ enum class SolverKind {
   cg_jacobi,                  // Eigen CG, diagonal preconditioner
   cg_incomplete_cholesky,     // Eigen CG, IC with AMD ordering
   cholmod,                    // SuiteSparse CHOLMOD supernodal Cholesky (direct)
+  cg_amg,                     // CG preconditioned by smoothed-aggregation AMG (amg.hpp)
 };
 
 struct SolverSettings {
   SolverKind kind = SolverKind::cg_jacobi;
   double tolerance = 1.0e-9;  // relative residual of iterative solvers
   int max_iterations = 2000;
+  int block = 1;              // unknowns per node (AMG aggregates nodes)
+  // Iterative backends: factorize() on a matrix of the pattern of the last analyze() only
+  // updates the operator and keeps the preconditioner built at the first factorize() after
+  // analyze(). Within a PFEM step the matrices change little between nonlinear iterations,
+  // so the preconditioner of the first one serves them all (the solves stay exact to the
+  // tolerance: only the iteration count can grow).
+  bool reuse_preconditioner = false;
 };
 
 struct SolveStats {
@@ -43,7 +51,7 @@ class LinearSolver {
 
 std::unique_ptr<LinearSolver> make_linear_solver(const SolverSettings& settings);
 
-// "cg_jacobi", "cg_ic", "cholmod" -> kind; throws std::invalid_argument on other names.
+// "cg_jacobi", "cg_ic", "cholmod", "cg_amg" -> kind; throws std::invalid_argument on other names.
 SolverKind solver_kind_from_name(const std::string& name);
 
 }  // namespace slidewave::solver::linalg

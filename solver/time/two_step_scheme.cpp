@@ -115,7 +115,11 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   w.pressure_pattern.build(n_active, 1, w.local);
   w.K = w.momentum_pattern.make_matrix();
   w.H = w.pressure_pattern.make_matrix();
-  if (!w.momentum_solver) w.momentum_solver = linalg::make_linear_solver(settings_.momentum_solver);
+  if (!w.momentum_solver) {
+    auto momentum_settings = settings_.momentum_solver;
+    momentum_settings.block = Dim;  // velocity components per node (AMG aggregates nodes)
+    w.momentum_solver = linalg::make_linear_solver(momentum_settings);
+  }
   if (!w.pressure_solver) w.pressure_solver = linalg::make_linear_solver(settings_.pressure_solver);
   w.momentum_analyzed = w.pressure_analyzed = false;
   w.viscosity_from_this_step = false;

@@ -1,0 +1,11 @@
+# make bench (from the repository root): builds and runs the step benchmark of bench/solver
+# (3D, ~10k nodes, 2 threads, the scheme's default solvers). Other configurations:
+# bench/solver/README.md. BUILD_DIR is passed by the top Makefile.
+BUILD_DIR ?= ../build
+
+.PHONY: all solver
+all: solver
+
+solver:
+	cmake --build $(BUILD_DIR) -j2 --target bench_solver
+	nice -n 10 $(BUILD_DIR)/bench/solver/bench_solver 3 10000 2 3 cholmod cholmod

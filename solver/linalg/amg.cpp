@@ -1,0 +1,248 @@
+#include "solver/linalg/amg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace slidewave::solver::linalg {
+namespace {
+
+// Strong couplings between nodes: s_ab = |A_ab| (Frobenius norm of the block) is strong when
+// s_ab > threshold sqrt(s_aa s_bb). CSR over nodes, the node itself excluded.
+struct NodeGraph {
+  std::vector<int> start;
+  std::vector<int> neighbours;
+  std::vector<double> strength;  // s_ab^2 / (s_aa s_bb), to pick the strongest
+};
+
+NodeGraph strong_couplings(const SparseMatrix& A, int block, double threshold) {
+  const int n = static_cast<int>(A.rows()) / block;
+  // Node-level squared block norms, row by row of nodes (a's entries with node b summed).
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> columns;
+  std::vector<double> squares;
+  std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> marker(static_cast<std::size_t>(n), -1), slot(static_cast<std::size_t>(n), 0);
+  columns.reserve(static_cast<std::size_t>(A.nonZeros()) / static_cast<std::size_t>(block * block) + 1);
+  squares.reserve(columns.capacity());
+  for (int a = 0; a < n; ++a) {
+    for (int r = a * block; r < (a + 1) * block; ++r)
+      for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
+        const int b = static_cast<int>(it.col()) / block;
+        if (marker[b] != a) {
+          marker[b] = a;
+          slot[b] = static_cast<int>(columns.size());
+          columns.push_back(b);
+          squares.push_back(0.0);
+        }
+        squares[static_cast<std::size_t>(slot[b])] += it.value() * it.value();
+      }
+    if (marker[a] == a) diagonal[a] = std::sqrt(squares[static_cast<std::size_t>(slot[a])]);
+    start[a + 1] = static_cast<int>(columns.size());
+  }
+  NodeGraph graph;
+  graph.start.assign(static_cast<std::size_t>(n) + 1, 0);
+  const double threshold2 = threshold * threshold;
+  for (int a = 0; a < n; ++a) {
+    for (int k = start[a]; k < start[a + 1]; ++k) {
+      const int b = columns[static_cast<std::size_t>(k)];
+      const double scale = diagonal[a] * diagonal[b];
+      if (b == a || !(scale > 0.0)) continue;
+      const double relative = squares[static_cast<std::size_t>(k)] / scale;
+      if (relative > threshold2) {
+        graph.neighbours.push_back(b);
+        graph.strength.push_back(relative);
+      }
+    }
+    graph.start[a + 1] = static_cast<int>(graph.neighbours.size());
+  }
+  return graph;
+}
+
+// Greedy aggregation in node order (Vanek et al.): 1. a node whose strong neighbours are all
+// free seeds an aggregate with them; 2. the nodes left join the aggregate of their strongest
+// neighbour from pass 1; 3. what is still left aggregates with its free neighbours.
+// Returns node -> aggregate; `count` receives the number of aggregates.
+std::vector<int> aggregate(const NodeGraph& graph, int& count) {
+  const int n = static_cast<int>(graph.start.size()) - 1;
+  std::vector<int> owner(static_cast<std::size_t>(n), -1);
+  count = 0;
+  for (int a = 0; a < n; ++a) {
+    if (owner[a] >= 0) continue;
+    bool all_free = true;
+    for (int k = graph.start[a]; k < graph.start[a + 1] && all_free; ++k)
+      all_free = owner[static_cast<std::size_t>(graph.neighbours[static_cast<std::size_t>(k)])] < 0;
+    if (!all_free || graph.start[a] == graph.start[a + 1]) continue;
+    owner[a] = count;
+    for (int k = graph.start[a]; k < graph.start[a + 1]; ++k) owner[static_cast<std::size_t>(graph.neighbours[k])] = count;
+    ++count;
+  }
+  const std::vector<int> first_pass = owner;
+  for (int a = 0; a < n; ++a) {
+    if (owner[a] >= 0) continue;
+    double best = 0.0;
+    for (int k = graph.start[a]; k < graph.start[a + 1]; ++k) {
+      const int b = graph.neighbours[static_cast<std::size_t>(k)];
+      if (first_pass[b] >= 0 && graph.strength[static_cast<std::size_t>(k)] > best) {
+        best = graph.strength[static_cast<std::size_t>(k)];
+        owner[a] = first_pass[b];
+      }
+    }
+  }
+  for (int a = 0; a < n; ++a) {
+    if (owner[a] >= 0) continue;
+    owner[a] = count;
+    for (int k = graph.start[a]; k < graph.start[a + 1]; ++k) {
+      const int b = graph.neighbours[static_cast<std::size_t>(k)];
+      if (owner[b] < 0) owner[b] = count;
+    }
+    ++count;
+  }
+  return owner;
+}
+
+// Tentative prolongator: component i of node a -> component i of its aggregate, scaled so
+// that each column has unit norm (the constant near-null-space vector, orthonormalized).
+SparseMatrix tentative_prolongator(const std::vector<int>& owner, int count, int block) {
+  std::vector<int> size(static_cast<std::size_t>(count), 0);
+  for (int agg : owner) ++size[static_cast<std::size_t>(agg)];
+  const int n = static_cast<int>(owner.size());
+  SparseMatrix T(n * block, count * block);
+  T.reserve(Eigen::VectorXi::Constant(n * block, 1));
+  for (int a = 0; a < n; ++a)
+    for (int i = 0; i < block; ++i)
+      T.insert(a * block + i, owner[a] * block + i) = 1.0 / std::sqrt(static_cast<double>(size[owner[a]]));
+  T.makeCompressed();
+  return T;
+}
+
+// Largest eigenvalue of D^-1 A (similar to an SPD matrix, so real and positive) by power
+// iteration from a fixed start vector: deterministic, 1.1 x the estimate for safety.
+double largest_eigenvalue(const SparseMatrix& A, const Vector& inverse_diagonal) {
+  Vector x(A.rows());
+  for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i));
+  double lambda = 1.0;
+  for (int k = 0; k < 12; ++k) {
+    const double norm = x.norm();
+    if (!(norm > 0.0)) break;
+    x /= norm;
+    Vector y = inverse_diagonal.cwiseProduct(A * x);
+    lambda = y.norm();
+    x.swap(y);
+  }
+  return 1.1 * lambda;
+}
+
+}  // namespace
+
+const SparseMatrix& SmoothedAggregationAmg::op(const Level& level) { return level.A ? *level.A : level.coarse; }
+
+void SmoothedAggregationAmg::prepare_smoother(Level& level) {
+  const SparseMatrix& A = op(level);
+  level.inverse_diagonal = A.diagonal();
+  for (Eigen::Index i = 0; i < level.inverse_diagonal.size(); ++i) {
+    const double d = level.inverse_diagonal[i];
+    level.inverse_diagonal[i] = d > 0.0 ? 1.0 / d : 1.0;
+  }
+  level.lambda_max = largest_eigenvalue(A, level.inverse_diagonal);
+}
+
+void SmoothedAggregationAmg::setup(const SparseMatrix& matrix, const AmgSettings& settings) {
+  if (settings.block < 1 || matrix.rows() % settings.block != 0)
+    throw std::invalid_argument("SmoothedAggregationAmg: rows not a multiple of the block size");
+  settings_ = settings;
+  levels_.clear();
+  levels_.emplace_back();
+  levels_.front().A = &matrix;
+  double threshold = settings.strength_threshold;
+  const int block = settings.block;
+  for (;;) {
+    prepare_smoother(levels_.back());
+    const SparseMatrix& A = op(levels_.back());
+    if (A.rows() <= settings.coarsest_unknowns || static_cast<int>(levels_.size()) >= settings.max_levels) break;
+    int count = 0;
+    const auto owner = aggregate(strong_couplings(A, block, threshold), count);
+    if (count * block > 0.8 * static_cast<double>(A.rows())) break;  // coarsening stalled
+    const SparseMatrix T = tentative_prolongator(owner, count, block);
+    // P = (I - omega D^-1 A) T, omega = 4 / (3 lambda_max): damps the high-frequency part
+    // of the tentative basis functions (the "smoothed" of smoothed aggregation).
+    const double omega = 4.0 / (3.0 * levels_.back().lambda_max);
+    const SparseMatrix AT = A * T;
+    Level& fine = levels_.back();
+    fine.P = T - SparseMatrix((omega * fine.inverse_diagonal).asDiagonal() * AT);
+    fine.R = fine.P.transpose();
+    Level next;
+    next.coarse = fine.R * (A * fine.P);
+    levels_.push_back(std::move(next));
+    threshold *= 0.5;  // coarse operators are denser: keep their aggregates from shrinking
+  }
+  const SparseMatrix& coarsest = op(levels_.back());
+  dense_coarsest_ = coarsest.rows() <= 4 * settings.coarsest_unknowns;
+  if (dense_coarsest_) coarsest_.compute(Eigen::MatrixXd(coarsest));
+}
+
+void SmoothedAggregationAmg::update_finest(const SparseMatrix& matrix) {
+  if (levels_.empty()) throw std::logic_error("SmoothedAggregationAmg::update_finest before setup");
+  levels_.front().A = &matrix;
+  // The smoother must follow the new diagonal (cheap); the coarse levels stay.
+  prepare_smoother(levels_.front());
+}
+
+double SmoothedAggregationAmg::operator_complexity() const {
+  if (levels_.empty()) return 0.0;
+  double total = 0.0;
+  for (const auto& level : levels_) total += static_cast<double>(op(level).nonZeros());
+  return total / static_cast<double>(op(levels_.front()).nonZeros());
+}
+
+// Chebyshev iteration on A x = b with the Jacobi preconditioner over the eigenvalue interval
+// [lambda_max / range, lambda_max] of D^-1 A (Saad, Iterative Methods, Alg. 12.1).
+void SmoothedAggregationAmg::smooth(const Level& level, const Vector& b, Vector& x, bool zero_guess,
+                                    int degree) const {
+  const SparseMatrix& A = op(level);
+  const double upper = level.lambda_max, lower = upper / settings_.smoother_range;
+  const double theta = 0.5 * (upper + lower), delta = 0.5 * (upper - lower);
+  const double sigma = theta / delta;
+  double rho = 1.0 / sigma;
+  if (zero_guess) {
+    x.setZero(b.size());
+    level.r = b;
+  } else {
+    level.r.noalias() = b - A * x;
+  }
+  level.d = level.inverse_diagonal.cwiseProduct(level.r) / theta;
+  for (int k = 0; k < degree; ++k) {
+    x += level.d;
+    if (k + 1 == degree) break;
+    level.r.noalias() -= A * level.d;
+    const double rho_next = 1.0 / (2.0 * sigma - rho);
+    level.d = (rho_next * rho) * level.d + (2.0 * rho_next / delta) * level.inverse_diagonal.cwiseProduct(level.r);
+    rho = rho_next;
+  }
+}
+
+void SmoothedAggregationAmg::cycle(int index, const Vector& b, Vector& x) const {
+  const Level& level = levels_[static_cast<std::size_t>(index)];
+  if (index + 1 == level_count()) {
+    if (dense_coarsest_) {
+      x = coarsest_.solve(b);
+    } else {
+      smooth(level, b, x, true, 4 * settings_.smoother_degree);
+    }
+    return;
+  }
+  const Level& next = levels_[static_cast<std::size_t>(index) + 1];
+  smooth(level, b, x, true, settings_.smoother_degree);
+  level.r.noalias() = b - op(level) * x;
+  next.b.noalias() = level.R * level.r;
+  cycle(index + 1, next.b, next.x);
+  x.noalias() += level.P * next.x;
+  smooth(level, b, x, false, settings_.smoother_degree);
+}
+
+void SmoothedAggregationAmg::apply(const Vector& r, Vector& z) const {
+  if (levels_.empty()) throw std::logic_error("SmoothedAggregationAmg::apply before setup");
+  cycle(0, r, z);
+}
+
+}  // namespace slidewave::solver::linalg

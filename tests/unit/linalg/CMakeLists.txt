@@ -1,0 +1,5 @@
+# Linear solvers of solver/linalg: the AMG-preconditioned CG against a direct solve.
+include(GoogleTest)
+add_executable(test_amg test_amg.cpp)
+target_link_libraries(test_amg PRIVATE slidewave_solver slidewave_warnings GTest::gtest_main)
+gtest_discover_tests(test_amg DISCOVERY_TIMEOUT 60)

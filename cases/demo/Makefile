@@ -2,9 +2,10 @@
 #
 #   make            = make lab: the 2D dam break of Martin & Moyce (1952), prep -> run -> post,
 #                   here (build/, run/, out/, logs/ with each stage's time and memory)
-#   make vajont     the Vajont case at demo resolution (60 m): prep -> run -> post -> the table
-#                   of ours against the paper (cases/vajont, RES=demo). It does NOT finish in
-#                   15 minutes yet (README.md says what stops it): not the default.
+#   make vajont     the Vajont case at demo resolution (60 m, dt 0.25 s, 2 threads): prep ->
+#                   run -> post -> the table of ours against the paper (cases/vajont, RES=demo).
+#                   It does NOT finish in 15 minutes yet and does not show the event (README.md
+#                   says what stops it): not the default.
 #   make check      only `slidewave validate` of the lab case file
 #
 # Times on this project's 2-core machine: README.md.
@@ -17,7 +18,8 @@ TIME := /usr/bin/time -v -o
 all: lab
 
 vajont:
-	@$(MAKE) --no-print-directory -C ../vajont RES=demo SLIDEWAVE=$(SLIDEWAVE) PYTHON=$(PYTHON) validate
+	@$(MAKE) --no-print-directory -C ../vajont RES=demo SLIDEWAVE=$(SLIDEWAVE) PYTHON=$(PYTHON) \
+	  SLIDEWAVE_FLAGS="--progress=auto --overwrite" validate
 	@$(PYTHON) ../../scripts/validation_tools.py ../vajont/out/validation.json
 	@echo "demo: maps in cases/vajont/demo/out/maps/ (QGIS), plots in cases/vajont/demo/out/plots/ and"
 	@echo "      cases/vajont/demo/out/validation/, 3D fields: open cases/vajont/demo/run/run.xdmf in ParaView"

@@ -42,11 +42,18 @@ class EigenCg final : public LinearSolver {
 // column-major is its own transpose, i.e. the same matrix: the values are copied as they are.
 class Cholmod final : public LinearSolver {
  public:
+  // An empty system (every fluid node has left the domain) is solved by the empty vector:
+  // CHOLMOD refuses to analyze it, and Eigen's factorize() after a failed analysis
+  // dereferences the missing factor (a crash instead of a failed step).
   void analyze(const SparseMatrix& matrix) override {
     copy_ = as_column_major(matrix);
+    analyzed_ = false;
+    if (copy_.rows() == 0) return;
     solver_.analyzePattern(copy_);
+    analyzed_ = solver_.info() == Eigen::Success;
   }
   void factorize(const SparseMatrix& matrix) override {
+    if (!analyzed_) return;
     // Same pattern as at analyze(): only the values are copied.
     std::copy(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), copy_.valuePtr());
     solver_.factorize(copy_);
@@ -54,7 +61,12 @@ class Cholmod final : public LinearSolver {
   SolveStats solve(const Vector& rhs, Vector& solution) override {
     SolveStats stats;
     stats.iterations = 1;
-    stats.success = solver_.info() == Eigen::Success;
+    if (copy_.rows() == 0) {
+      solution.resize(0);
+      stats.success = true;
+      return stats;
+    }
+    stats.success = analyzed_ && solver_.info() == Eigen::Success;
     if (stats.success) solution = solver_.solve(rhs);
     stats.success = stats.success && solver_.info() == Eigen::Success;
     return stats;
@@ -68,6 +80,7 @@ class Cholmod final : public LinearSolver {
                                          m.innerIndexPtr(), m.valuePtr());
   }
   ColumnMajor copy_;
+  bool analyzed_ = false;
   Eigen::CholmodSupernodalLLT<ColumnMajor, Eigen::Upper> solver_;
 };
 

@@ -11,9 +11,9 @@
 //   c = kappa_t m m^T + mu (2 I_sym - 2/3 m m^T)   (Voigt; 4mu/3, -2mu/3 and mu in 2D)
 // The bulk term kappa_t ~ kappa dt is the "bulk tangent matrix" of Franci et al. 2015:
 // it tells the velocity step how the pressure will react to a change of volume, which
-// is what makes the staggered iteration converge in few iterations. It only affects the
-// convergence path, not the converged solution, so we cap it (see scheme) where
-// kappa dt would make K ill-conditioned for the iterative solvers.
+// is what makes the staggered iteration converge. It only affects the convergence path,
+// not the converged solution, so the scheme sizes it on the mesh scale instead of kappa dt,
+// which locks the short modes (two_step_scheme.hpp, SchemeSettings::bulk_tangent_wavenumber).
 // The mass is lumped (row sum, P1): added per node by the scheme, not here.
 //
 // Continuity (A.3-A.6), for the pressure:

@@ -45,7 +45,6 @@ struct TwoStepScheme<Dim>::Workspace {
   // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
   bool viscosity_from_this_step = false;
   int viscosity_updates = 0;  // Picard updates of mu_bar in this step
-  double bulk_tangent_length = 1.0;  // L of SchemeSettings::bulk_tangent_length
   std::vector<linalg::Vector> history_f, history_g;  // Anderson acceleration, newest first
 };
 
@@ -97,17 +96,6 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   for (std::size_t i = 0; i < n; ++i) {
     if (nodes.kind[i] == NodeKind::rigid_noslip) w.constraint[i] = Constraint::fixed;
     if (nodes.kind[i] == NodeKind::rigid_slip) w.constraint[i] = Constraint::normal;
-  }
-
-  w.bulk_tangent_length = settings_.bulk_tangent_length;
-  if (!(w.bulk_tangent_length > 0.0)) {
-    double volume = 0.0;
-    for (const auto& element : mesh.elements.nodes) {
-      std::array<Vec<Dim>, Dim + 1> x;
-      for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(element[a])];
-      volume += std::abs(fem::signed_volume<Dim>(x));
-    }
-    w.bulk_tangent_length = volume > 0.0 ? std::pow(volume, 1.0 / Dim) : 1.0;
   }
 
   const int n_active = static_cast<int>(w.active_nodes.size());
@@ -201,7 +189,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
       if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
       element_viscosity_[e] = mu;
     }
-    const double k = 1.5707963267948966 / w.bulk_tangent_length;
+    const double k = settings_.bulk_tangent_wavenumber / g.size;
     const double tau = fem::stabilization_tau(stabilization_viscosity(materials_, material, mu), g.size, material.density, dt);
     const double compressibility = (1.0 + tau * material.density / dt) / (material.bulk_modulus * theta * dt);
     const double bulk_tangent = 1.0 / (compressibility + tau * k * k);

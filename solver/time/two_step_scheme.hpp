@@ -37,9 +37,9 @@ struct SchemeSettings {
   int max_iterations = 10;
   // After max_iterations a step is still accepted when both errors are below this factor
   // times their tolerance (flagged loosely_converged); otherwise the driver cuts dt back.
-  // The impulsive start of a dam break from zero pressure converges slowly at any dt
-  // (error factor ~0.7 per iteration, independent of dt: measured), so insisting on the
-  // tolerance there only drives dt to the microseconds without changing the flow.
+  // With the mesh-scale bulk tangent few steps need it (2D dam break: 2 of 141 steps, at
+  // 2x the tolerance; lab cases of materials/: none beyond 2x), but cutting dt back for a
+  // step that is within a few times the tolerance costs many steps and changes little.
   double acceptance_factor = 100.0;
   // Bulk tangent kappa_t of K (A.2). It stands for the pressure's response to a change
   // of volume, and the staggered iteration converges only as well as it predicts it: for
@@ -48,17 +48,22 @@ struct SchemeSettings {
   //   kappa_eff(k) = 1 / (1/(kappa dt) + tau k^2),  tau ~ dt/rho,
   // where kappa_eff is what the FIC continuity equation actually does: compressibility
   // (kappa dt) for long waves, a pressure Poisson equation (rho/(dt k^2)) for short ones.
-  // The paper's kappa dt is right when dt is below the acoustic time of the body; for the
-  // usual PFEM steps (dt >> L/c) it overestimates the response and the iteration stalls
-  // (f -> 1: measured 1.5% error reduction per iteration on a 1 m column, dt = 5 ms),
-  // while a tangent much smaller than kappa_eff makes the long modes diverge (f < -1).
-  // We use kappa_t = kappa_eff(k_L) of the longest mode of the fluid body, k_L = pi/(2 L),
-  // so that its error vanishes in one iteration; shorter modes converge more slowly.
-  // L: bulk_tangent_length, or (fluid volume)^(1/Dim) when 0.
-  double bulk_tangent_length = 0.0;
-  // The remaining slow modes converge monotonically (0 < f < 1: on the 2D dam break
-  // f ~ 0.7 per iteration at any dt), which Anderson acceleration of the velocity
-  // iterates removes: depth = number of previous iterates mixed in (0: plain iteration).
+  // For the usual PFEM steps (dt >> h/c) every resolved mode is in the Poisson regime,
+  // k^2 kappa_eff = rho/dt for all k, and no single kappa_t fits all of them:
+  // - the paper's kappa dt (s = k^2 kappa_t dt / rho >> 1) and a tangent sized on the
+  //   longest wave of the body (s = 1 there, s ~ (L/h)^2 on the mesh scale) both leave the
+  //   short modes at f = (s-1)/(s+1) -> 1: the element-wise div-div term locks them. The
+  //   iteration then stalls (measured on the 2D dam break, 10 cells across: every step ran
+  //   to max_iterations, e_p ~ 3e-3, Anderson reducing the error by ~0.8 per iteration);
+  // - sized on the mesh scale (s <= 1 for every mode) nothing locks: the long modes have
+  //   f -> -1, and the free-surface terms (the rho a_n of A.6, the Robin condition) give
+  //   some modes a response above rho/dt, so the plain iteration diverges (measured: x1.4
+  //   to x2.2 per iteration at dt = 1 ms) and Anderson acceleration (below) is what makes it
+  //   converge, to the paper's 1e-4 in 7-10 iterations on the dam break.
+  // kappa_t = kappa_eff(k_h) per element, k_h = bulk_tangent_wavenumber / h_e.
+  double bulk_tangent_wavenumber = 6.0;
+  // Anderson acceleration of the velocity iterates: depth = number of previous iterates
+  // mixed in (0: plain iteration, which diverges with the mesh-scale bulk tangent).
   int acceleration_depth = 4;
   // false: K is factorized once per step and reused by the later iterations (a modified
   // Newton step: same fixed point, the residual is always current). The numeric

@@ -1,6 +1,6 @@
 // A water column at rest in a tank (the hydrostatic case of issue 3, coarse for CI):
 // released from zero pressure, it must settle to p = rho g (H - y) with the nodes at rest
-// and its volume kept.
+// and its volume kept, every step converging to the scheme's tolerances.
 #include "column_meshes.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@ struct HydrostaticOutcome {
   double max_speed_after_1s = 1.0;     // m/s
   double volume_change = 1.0;          // |V(t) - V(0)| / V(0), max over the run
   long steps = 0;
+  long loosely_converged_steps = 0;    // accepted under acceptance_factor, not to tolerance
 };
 
 template <int Dim>
@@ -36,6 +37,7 @@ HydrostaticOutcome run_column(ParticleMesh<Dim> mesh, double height, double end_
     outcome.volume_change =
         std::max(outcome.volume_change, std::abs(report.volume_per_material[0] - volume0) / volume0);
     outcome.steps = report.step;
+    if (report.scheme.loosely_converged || report.cutbacks > 0) ++outcome.loosely_converged_steps;
     return true;
   });
   // Bottom wall nodes away from the corners (rigid slip nodes with a downward normal).
@@ -58,11 +60,14 @@ TEST(Hydrostatic, Column2dSettlesToRhoGH) {
   spec.height = 1.0;
   spec.spacing = 0.05;
   const auto outcome = run_column<2>(testing::make_column_2d(spec), spec.height, 2.0, 5.0e-3);
-  std::printf("2D: bottom pressure error %.3g, max speed after 1 s %.3g m/s, volume change %.3g, %ld steps\n",
-              outcome.bottom_pressure_error, outcome.max_speed_after_1s, outcome.volume_change, outcome.steps);
+  std::printf("2D: bottom pressure error %.3g, max speed after 1 s %.3g m/s, volume change %.3g, %ld steps, %ld not "
+              "converged to tolerance\n",
+              outcome.bottom_pressure_error, outcome.max_speed_after_1s, outcome.volume_change, outcome.steps,
+              outcome.loosely_converged_steps);
   EXPECT_LT(outcome.bottom_pressure_error, 0.01);
   EXPECT_LT(outcome.max_speed_after_1s, 5.0e-3);
   EXPECT_LT(outcome.volume_change, 1.0e-3);
+  EXPECT_EQ(outcome.loosely_converged_steps, 0);  // every step to e_v, e_p without cut-backs
 }
 
 TEST(Hydrostatic, Column3dSettlesToRhoGH) {
@@ -73,11 +78,14 @@ TEST(Hydrostatic, Column3dSettlesToRhoGH) {
   spec.height = 1.0;
   spec.spacing = 0.1;
   const auto outcome = run_column<3>(testing::make_column_3d(spec), spec.height, 2.0, 5.0e-3);
-  std::printf("3D: bottom pressure error %.3g, max speed after 1 s %.3g m/s, volume change %.3g, %ld steps\n",
-              outcome.bottom_pressure_error, outcome.max_speed_after_1s, outcome.volume_change, outcome.steps);
+  std::printf("3D: bottom pressure error %.3g, max speed after 1 s %.3g m/s, volume change %.3g, %ld steps, %ld not "
+              "converged to tolerance\n",
+              outcome.bottom_pressure_error, outcome.max_speed_after_1s, outcome.volume_change, outcome.steps,
+              outcome.loosely_converged_steps);
   EXPECT_LT(outcome.bottom_pressure_error, 0.01);
   EXPECT_LT(outcome.max_speed_after_1s, 5.0e-3);
   EXPECT_LT(outcome.volume_change, 1.0e-3);
+  EXPECT_EQ(outcome.loosely_converged_steps, 0);  // every step to e_v, e_p without cut-backs
 }
 
 }  // namespace

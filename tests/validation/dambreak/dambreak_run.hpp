@@ -1,6 +1,13 @@
 // The Martin & Moyce (1952) dam break, n^2 = 2: a water column a wide and 2a high released
-// at t = 0 in a tank with free-slip walls; the surge front z(t) along the bottom is
-// compared with the digitized experiment in T = t sqrt(2 g / a), Z = z / a.
+// at t = 0 in a tank (no-slip walls by default, DamBreakSpec::wall_kind); the surge front
+// z(t) along the bottom is compared with the digitized experiment in T = t sqrt(2 g / a),
+// Z = z / a.
+//
+// No-slip or free-slip: the tank of the experiment has no-slip walls, and with water's
+// viscosity the boundary layer (sqrt(nu t) ~ 0.3 mm at t = 0.1 s) is far thinner than an
+// element, so the wall condition hardly shows at lab resolutions: measured at 10 and 20
+// cells across the column, the front with free-slip walls is within 2% of a of the
+// no-slip one (Z +21% vs +21% at T = 1.21, +6% vs +8% at T = 2.28 with 10 cells).
 #pragma once
 
 #include "solver/remesh/remesh.hpp"
@@ -20,6 +27,8 @@ struct FrontSample {
   double T = 0.0, Z = 0.0;       // dimensionless time and front position
   double volume_change = 0.0;    // (V - V0) / V0
   double time = 0.0;
+  int iterations = 0;            // nonlinear iterations of the step
+  bool to_tolerance = false;     // converged to e_v, e_p (not accepted under acceptance_factor)
 };
 
 struct DamBreakSpec {
@@ -72,6 +81,8 @@ inline std::vector<FrontSample> run_dambreak_2d(const DamBreakSpec& spec, double
     sample.T = report.time * time_scale;
     sample.Z = front_position(m) / spec.a;
     sample.volume_change = (report.volume_per_material[0] - volume0) / volume0;
+    sample.iterations = report.scheme.iterations;
+    sample.to_tolerance = report.scheme.converged && !report.scheme.loosely_converged;
     samples.push_back(sample);
     if (std::getenv("SLIDEWAVE_VERBOSE"))
       std::fprintf(stderr, "step %ld t %.4f T %.3f dt %.2g it %d cut %d e_v %.2g e_p %.2g Z %.3f dV %.2e nodes %zu elems %zu cg %d\n",

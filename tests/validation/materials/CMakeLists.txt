@@ -13,7 +13,8 @@ endif()
 # layer gains volume at every remesh (more with more steps: the 2D slump doubles dt and gains
 # less), and mixed water/slide elements move 10-30% of a coarse slide's volume into the slide
 # at the first remesh (remesher's element material rule; issue 4's 2% is the target). The
-# slump's height at the wall follows its volume: +37% of volume, +40% of height at RES=ci.
+# slump's height at the wall follows its volume (+36% of volume at RES=ci); with the scheme
+# converging to its tolerances it ends at 0.048 m, inside 0.039 +- 0.0098 m.
 set(volume_drift "volume drift over the run")
 set(first_step "volume change of the first step")
 
@@ -26,7 +27,7 @@ function(lab_case name timeout)
 endfunction()
 
 lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
-lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final height at the wall")
+lab_case(bingham-slump 300 --known-failing "${volume_drift}")
 lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}" "basal40: gravel ${volume_drift}")
 lab_case(rzadkiewicz-2d 600 --known-failing "${volume_drift}" "sand ${first_step}")
 

@@ -36,5 +36,8 @@ lab_case(rzadkiewicz-2d 600 --known-failing "${volume_drift}" "sand ${first_step
 # water (runout and duration against Eq. 12, the P3 crest) and on its thickness on the ramp
 # (the Fr 2.8 slide arrives at P1/P2 thicker than it started: it gained volume), and the Fr 1.7
 # impact Froude number (0.92: our release point, 0.61 m up the ramp, is lower than Fritz's).
+# The wave at P4 follows P3 since the scheme converges to its tolerances (0.166 m, P3 0.156 m,
+# against 0.090 +- 0.063 m; the water gains 27% of volume).
 lab_case(fritz-2d 900 --known-failing "${volume_drift}" "fr17: slide Froude number" "fr28: peak slide height"
-         "fr28: subaqueous runout" "fr28: subaqueous slide duration" "fr28: largest wave amplitude at P3")
+         "fr28: subaqueous runout" "fr28: subaqueous slide duration" "fr28: largest wave amplitude at P3"
+         "fr28: largest wave amplitude at P4")

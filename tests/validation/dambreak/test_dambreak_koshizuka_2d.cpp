@@ -7,9 +7,10 @@
 // (dambreak_tank.hpp) with `slidewave run`'s remesher settings.
 //
 // TOLERANCES: the engine of this version does not meet that acceptance here, so the bounds
-// below are GUARDS against a broken run, not the acceptance. Measured: the front leads the
-// experiment by +8..+18% (growing with T: the water volume grows by 10% by T = 3, as in the
-// Martin & Moyce tests; the case's h = L/20 does no better, cases/dambreak-koshizuka-2d).
+// below are GUARDS against a broken run, not the acceptance. Measured with the converging
+// scheme: the front leads the experiment by +7..+18% (growing with T) and the water volume
+// grows by 9.6% by T = 3, as in the Martin & Moyce tests; the case's h = L/20 does no better
+// on the front (cases/dambreak-koshizuka-2d/README.md).
 #include "dambreak_tank.hpp"
 
 #include <gtest/gtest.h>

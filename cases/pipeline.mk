@@ -69,11 +69,12 @@ out/validation.json: $(R)/logs/post.time $(VALIDATE) $(SCRIPTS)/validation_tools
 validate-partial:
 	$(PYTHON) $(VALIDATE) $(R) out/validation.json
 
-# For scripts/validation_report.py: the resolution folder, then why it is not run (empty
-# when it is expected to finish).
+# For scripts/validation_report.py: the resolution folder, why it is not run (empty when it
+# is expected to finish), then "res: reason" for each other resolution declared not to finish.
 validate-plan:
 	$(info $(R))
 	$(info $(NOT_RUN_$(RES)))
+	$(foreach r,$(filter-out $(RES),$(RESOLUTIONS)),$(if $(NOT_RUN_$(r)),$(info $(r): $(NOT_RUN_$(r)))))
 	@:
 
 clean:

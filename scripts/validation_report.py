@@ -63,14 +63,14 @@ def make_args(name, slidewave, res):
 
 
 def validate_plan(name, slidewave, res):
-    """(resolution folder, reason not to run it) from the case's Makefile (cases/pipeline.mk);
-    (None, "") for a case with its own rules."""
+    """(resolution folder, reason not to run it, ["res: reason" of the other resolutions not
+    run]) from the case's Makefile (cases/pipeline.mk); (None, "", []) for other rules."""
     result = subprocess.run(["make", "-s", "--no-print-directory", *make_args(name, slidewave, res), "validate-plan"],
                             capture_output=True, text=True)
     if result.returncode != 0:
-        return None, ""
+        return None, "", []
     lines = result.stdout.splitlines() + ["", ""]
-    return lines[0].strip() or None, lines[1].strip()
+    return lines[0].strip() or None, lines[1].strip(), [line.strip() for line in lines[2:] if line.strip()]
 
 
 def reached_time(name, folder):
@@ -151,6 +151,8 @@ def partial_note(document):
 
 def case_section(name, outcome):
     lines = [f"## {name}", ""]
+    for other in outcome.get("others_not_run", []):
+        lines += [f"Resolution `{other.split(':', 1)[0]}` not run:{other.split(':', 1)[1]}", ""]
     if "not_run" in outcome:
         return lines + [f"**Not run** (resolution `{outcome.get('resolution')}`): {outcome['not_run']}", ""]
     document = outcome.get("document")
@@ -202,7 +204,8 @@ def main():
     for name in names:
         json_path = os.path.join(CASES, name, "out", "validation.json")
         outcome = {"status": 0, "log": os.path.join(LOGS, name + ".log"), "tail": []}
-        folder, reason = validate_plan(name, args.slidewave, args.res)
+        folder, reason, others_not_run = validate_plan(name, args.slidewave, args.res)
+        outcome["others_not_run"] = others_not_run
         if reason and not args.force and not args.no_run:
             outcome["not_run"] = reason
             outcome["resolution"] = folder

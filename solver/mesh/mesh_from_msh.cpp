@@ -226,6 +226,23 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
   for (auto& h : nodes.h)
     if (h == 0.0) h = mean_h;
   if (nodes.size() == 0) fail("parts", "no node is in a part or on a rigid boundary");
+
+  // The part elements stay as the mesh of step 0, with their part's material and positive
+  // orientation: the first remesh measures the volume of each material on them and hands
+  // their materials on (solver/remesh), so that the interface nodes, which belong to one part
+  // only, do not move a layer of elements from one material to the other.
+  for (const auto& part : parts)
+    for (const std::size_t e : msh.elements_in_group(Dim, part.group)) {
+      std::array<std::int32_t, Dim + 1> ids{};
+      std::array<Vec<Dim>, Dim + 1> p{};
+      for (int k = 0; k <= Dim; ++k) {
+        ids[static_cast<std::size_t>(k)] = new_index[static_cast<std::size_t>(volumes.node(e, k))];
+        p[static_cast<std::size_t>(k)] = nodes.x[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+      }
+      if (simplex_measure<Dim>(p) < 0.0) std::swap(ids[0], ids[1]);
+      mesh.elements.nodes.push_back(ids);
+      mesh.elements.material.push_back(part.material);
+    }
   return mesh;
 }
 

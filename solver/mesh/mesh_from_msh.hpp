@@ -1,8 +1,8 @@
 // The initial PFEM point cloud from the mesh `slidewave prep` wrote (build/mesh.msh).
 //
-// PFEM keeps only the nodes: the elements of the msh file are used here to know which
-// node is what, and are then thrown away (the remesher rebuilds the mesh by Delaunay every
-// step, starting with step 0).
+// PFEM keeps only the nodes between steps: the elements of the msh file tell which node is
+// what, and are kept as the mesh of step 0 (with their part's material), which the first
+// remesh replaces by its Delaunay mesh, measuring each material's volume on them.
 //   - nodes of the volume (2D: surface) groups named in `parts` (`water`, `landslide`, ...)
 //     become fluid nodes of that material, with the part's initial velocity (a node on the
 //     interface of two parts takes the first part listed);

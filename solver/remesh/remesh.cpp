@@ -376,14 +376,18 @@ void push_interpolated(Nodes<Dim>& added, const Nodes<Dim>& nodes, const std::ar
 // Deciding there, rather than on the new triangulation, means one Delaunay build with the
 // final nodes instead of a build followed by CGAL vertex removals and insertions, which
 // cost about 0.3 ms each in 3D (measured: remesh 2.1x the bare Delaunay with 1% of the
-// nodes removed, against 1.3x this way; bench/remesh). Returns whether anything changed.
+// nodes removed, against 1.3x this way; bench/remesh). Returns the old -> new node numbers
+// (-1: removed), empty when nothing changed.
 template <int Dim>
-bool manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>& nodes, const RemeshSettings& settings, RemeshStats& stats) {
+std::vector<std::int32_t> manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>& nodes, const RemeshSettings& settings, RemeshStats& stats) {
   const std::size_t n = nodes.size();
   const auto& elements = mesh.elements.nodes;
   for (const auto& element : elements)
     for (const auto i : element)
-      if (i < 0 || static_cast<std::size_t>(i) >= n) return false;  // not this cloud's mesh: nothing to decide on
+      if (i < 0 || static_cast<std::size_t>(i) >= n) return {};  // not this cloud's mesh: nothing to decide on
+  // Without boundary faces (a mesh the remesher did not build, e.g. prep's) the free surface
+  // is unknown, and a surface node could be taken for an interior one: nothing is decided.
+  if (mesh.boundary.size() == 0) return {};
 
   // Interior nodes of the previous mesh: in an element, not on its free surface or walls.
   std::vector<char> in_element(n, 0), on_boundary(n, 0);
@@ -456,15 +460,14 @@ bool manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>& nodes, const Remesh
     if (k == 0 || splits[k].edge != splits[k - 1].edge) push_interpolated(added, nodes, splits[k].edge, splits[k].material);
   stats.nodes_removed = removed;
   stats.nodes_inserted = added.size();
-  if (removed == 0 && added.size() == 0) return false;
-  compact_nodes(nodes, keep, added);
-  return true;
+  if (removed == 0 && added.size() == 0) return {};
+  return compact_nodes(nodes, keep, added);
 }
 
 // Fluid nodes that Delaunay did not take (they coincide with another node) are removed, and
 // the vertex infos renumbered. Rigid duplicates stay (in no element, they do not fly).
 template <int Dim>
-std::size_t drop_duplicates(Triangulation<Dim>& t, Nodes<Dim>& nodes) {
+std::vector<std::int32_t> drop_duplicates(Triangulation<Dim>& t, Nodes<Dim>& nodes, RemeshStats& stats) {
   const std::size_t n = nodes.size();
   std::vector<char> in_triangulation(n, 0);
   for (auto v : t.finite_vertex_handles()) in_triangulation[static_cast<std::size_t>(v->info())] = 1;
@@ -475,10 +478,283 @@ std::size_t drop_duplicates(Triangulation<Dim>& t, Nodes<Dim>& nodes) {
       keep[i] = 0;
       ++dropped;
     }
-  if (dropped == 0) return 0;
+  stats.nodes_removed += dropped;
+  if (dropped == 0) return {};
   const auto new_index = compact_nodes(nodes, keep, Nodes<Dim>{});
   for (auto v : t.finite_vertex_handles()) v->info() = new_index[static_cast<std::size_t>(v->info())];
-  return dropped;
+  return new_index;
+}
+
+// The previous step's mesh, kept through the rebuild: its volume per material is what the
+// rebuilt mesh must keep, and with several materials it tells each new element its material.
+template <int Dim>
+struct PreviousMesh {
+  bool valid = false;                                    // the mesh handed in indexes these nodes
+  std::vector<double> volume;                            // per material bucket (material_buckets)
+  std::vector<std::array<std::int32_t, Dim + 1>> elements;  // kept only with several materials
+  std::vector<std::int32_t> material;
+};
+
+// Volume buckets: one per material of the table, the last one for elements of no material.
+template <int Dim>
+std::size_t material_buckets(const ParticleMesh<Dim>& mesh) {
+  std::size_t count = mesh.material_names.size();
+  for (const auto m : mesh.elements.material) count = std::max(count, static_cast<std::size_t>(std::max(m, -1) + 1));
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+    if (!is_rigid(mesh.nodes.kind[i])) count = std::max(count, static_cast<std::size_t>(std::max(mesh.nodes.material[i], -1) + 1));
+  return count + 1;
+}
+
+std::size_t bucket_of(std::int32_t material, std::size_t buckets) {
+  return material >= 0 && static_cast<std::size_t>(material) + 1 < buckets ? static_cast<std::size_t>(material) : buckets - 1;
+}
+
+template <int Dim>
+double element_volume(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids) {
+  return std::abs(simplex_measure<Dim>(positions(nodes, ids)));
+}
+
+template <int Dim>
+std::vector<double> volume_per_bucket(const ParticleMesh<Dim>& mesh, std::size_t buckets) {
+  std::vector<double> volume(buckets, 0.0);
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    const std::int32_t m = e < mesh.elements.material.size() ? mesh.elements.material[e] : no_index;
+    volume[bucket_of(m, buckets)] += element_volume(mesh.nodes, mesh.elements.nodes[e]);
+  }
+  return volume;
+}
+
+// Whether more than one material is present: only then do elements need the previous mesh
+// to know their material (a single material is the same whatever the rule).
+template <int Dim>
+bool several_materials(const ParticleMesh<Dim>& mesh) {
+  std::int32_t first = no_index;
+  const auto differs = [&](std::int32_t m) {
+    if (m < 0) return false;
+    if (first < 0) first = m;
+    return m != first;
+  };
+  for (const auto m : mesh.elements.material)
+    if (differs(m)) return true;
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+    if (!is_rigid(mesh.nodes.kind[i]) && differs(mesh.nodes.material[i])) return true;
+  return false;
+}
+
+template <int Dim>
+PreviousMesh<Dim> previous_mesh(const ParticleMesh<Dim>& mesh, std::size_t buckets) {
+  PreviousMesh<Dim> previous;
+  const auto n = static_cast<std::int32_t>(mesh.nodes.size());
+  if (mesh.elements.size() == 0 || mesh.elements.material.size() != mesh.elements.size()) return previous;
+  for (const auto& element : mesh.elements.nodes)
+    for (const auto i : element)
+      if (i < 0 || i >= n) return previous;  // not this cloud's mesh
+  previous.valid = true;
+  previous.volume = volume_per_bucket(mesh, buckets);
+  if (several_materials(mesh)) {
+    previous.elements = mesh.elements.nodes;
+    previous.material = mesh.elements.material;
+  }
+  return previous;
+}
+
+// Node renumbering (old -> new, -1: removed) applied to the previous elements; those that
+// lost a node go (their space is then "not covered" for the material transfer).
+template <int Dim>
+void renumber_previous(PreviousMesh<Dim>& previous, const std::vector<std::int32_t>& new_index) {
+  if (new_index.empty() || previous.elements.empty()) return;
+  std::size_t w = 0;
+  for (std::size_t e = 0; e < previous.elements.size(); ++e) {
+    auto element = previous.elements[e];
+    bool kept = true;
+    for (auto& i : element) {
+      i = new_index[static_cast<std::size_t>(i)];
+      kept = kept && i >= 0;
+    }
+    if (!kept) continue;
+    previous.elements[w] = element;
+    previous.material[w++] = previous.material[e];
+  }
+  previous.elements.resize(w);
+  previous.material.resize(w);
+}
+
+// Whether point c lies in the simplex p (barycentric coordinates >= -tolerance).
+template <int Dim>
+bool contains(const std::array<Vec<Dim>, Dim + 1>& p, const Vec<Dim>& c) {
+  const double whole = simplex_measure<Dim>(p);
+  if (whole == 0.0) return false;
+  for (int k = 0; k <= Dim; ++k) {
+    auto q = p;
+    q[static_cast<std::size_t>(k)] = c;
+    if (simplex_measure<Dim>(q) / whole < -1e-12) return false;
+  }
+  return true;
+}
+
+// Element materials from the previous mesh (several materials only; see remesh.hpp): an
+// element that was already there keeps its material; any other takes the material of the
+// previous element holding its centroid, searched among the previous elements around its
+// nodes. Elements the previous mesh did not cover keep the majority rule of extract().
+template <int Dim>
+void transfer_materials(ParticleMesh<Dim>& mesh, const PreviousMesh<Dim>& previous, RemeshStats& stats) {
+  const std::size_t n = mesh.nodes.size();
+  // Previous elements around each node (compressed rows).
+  std::vector<std::size_t> start(n + 1, 0);
+  for (const auto& element : previous.elements)
+    for (const auto i : element) ++start[static_cast<std::size_t>(i) + 1];
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::int32_t> around(start[n]);
+  auto fill = start;
+  for (std::size_t e = 0; e < previous.elements.size(); ++e)
+    for (const auto i : previous.elements[e]) around[fill[static_cast<std::size_t>(i)]++] = static_cast<std::int32_t>(e);
+
+  const auto sorted = [](std::array<std::int32_t, Dim + 1> a) {
+    std::sort(a.begin(), a.end());
+    return a;
+  };
+  stats.materials_transferred = 0;
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    const auto& ids = mesh.elements.nodes[e];
+    const auto key = sorted(ids);
+    std::int32_t found = no_index;
+    const auto first = static_cast<std::size_t>(key[0]);
+    for (std::size_t k = start[first]; k < start[first + 1] && found < 0; ++k)
+      if (sorted(previous.elements[static_cast<std::size_t>(around[k])]) == key) found = around[k];
+    if (found < 0) {
+      const Vec<Dim> c = centroid<Dim>(positions(mesh.nodes, ids));
+      for (int v = 0; v <= Dim && found < 0; ++v) {
+        const auto node = static_cast<std::size_t>(ids[static_cast<std::size_t>(v)]);
+        for (std::size_t k = start[node]; k < start[node + 1] && found < 0; ++k)
+          if (contains<Dim>(positions(mesh.nodes, previous.elements[static_cast<std::size_t>(around[k])]), c)) found = around[k];
+      }
+    }
+    if (found < 0 || previous.material[static_cast<std::size_t>(found)] < 0) continue;
+    mesh.elements.material[e] = previous.material[static_cast<std::size_t>(found)];
+    ++stats.materials_transferred;
+  }
+}
+
+// The volume correction (see remesh.hpp): fluid nodes on the free surface move along their
+// outward normal, by one offset per material, until each material has its previous volume
+// again. Newton on the offsets, the derivative of a material's volume being the measure of
+// its free surface; a few iterations suffice since the volume is nearly linear in them.
+template <int Dim>
+void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, double max_offset, RemeshStats& stats) {
+  Nodes<Dim>& nodes = mesh.nodes;
+  const std::size_t n = nodes.size(), buckets = target.size();
+  // Area-weighted outward normal of each node from the free-surface faces made of fluid
+  // nodes only (a face that touches a wall is not free to move).
+  std::vector<Vec<Dim>> weighted(n, Vec<Dim>{});
+  for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
+    const auto& face = mesh.boundary.nodes[f];
+    if (!mesh.boundary.free_surface[f]) continue;
+    if (std::any_of(face.begin(), face.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
+      continue;
+    const auto& a = nodes.x[static_cast<std::size_t>(face[0])];
+    const auto& b = nodes.x[static_cast<std::size_t>(face[1])];
+    Vec<Dim> normal{};
+    if constexpr (Dim == 2) normal = {b[1] - a[1], -(b[0] - a[0])};  // right of a->b, |normal| = length
+    else normal = scale(cross(sub(b, a), sub(nodes.x[static_cast<std::size_t>(face[2])], a)), 0.5);
+    for (const auto i : face) weighted[static_cast<std::size_t>(i)] = add(weighted[static_cast<std::size_t>(i)], normal);
+  }
+  std::vector<std::int32_t> moved;
+  std::vector<Vec<Dim>> direction;
+  std::vector<double> surface(buckets, 0.0);  // d volume / d offset of each bucket
+  std::vector<char> is_moved(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = norm(weighted[i]);
+    if (!(length > 0.0) || nodes.isolated[i]) continue;
+    moved.push_back(static_cast<std::int32_t>(i));
+    direction.push_back(scale(weighted[i], 1.0 / length));
+    surface[bucket_of(nodes.material[i], buckets)] += length / Dim;
+    is_moved[i] = 1;
+  }
+  // Elements touching a moved node change; the others give a constant part of the volume.
+  std::vector<std::size_t> touched;
+  std::vector<double> fixed(buckets, 0.0);
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    const auto& ids = mesh.elements.nodes[e];
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_moved[static_cast<std::size_t>(i)] != 0; }))
+      touched.push_back(e);
+    else
+      fixed[bucket_of(mesh.elements.material[e], buckets)] += element_volume(nodes, ids);
+  }
+  const auto volume = [&] {
+    auto v = fixed;
+    for (const auto e : touched) v[bucket_of(mesh.elements.material[e], buckets)] += element_volume(nodes, mesh.elements.nodes[e]);
+    return v;
+  };
+  // The rebuilt mesh may hold flat slivers (Delaunay of nearly co-spherical nodes): a node
+  // whose move would turn one of them over is pinned, the others carry its share.
+  std::vector<double> measure_before(touched.size());
+  for (std::size_t k = 0; k < touched.size(); ++k)
+    measure_before[k] = simplex_measure<Dim>(positions(nodes, mesh.elements.nodes[touched[k]]));
+  std::vector<char> pinned(moved.size(), 0);
+  std::vector<std::int32_t> slot(n, no_index);  // node -> index in moved
+  for (std::size_t k = 0; k < moved.size(); ++k) slot[static_cast<std::size_t>(moved[k])] = static_cast<std::int32_t>(k);
+  const auto pin_flipped = [&] {
+    bool any = false;
+    for (std::size_t k = 0; k < touched.size(); ++k) {
+      const auto& ids = mesh.elements.nodes[touched[k]];
+      if (!(measure_before[k] > 0.0) || simplex_measure<Dim>(positions(nodes, ids)) > 0.0) continue;
+      for (const auto i : ids) {
+        const auto j = slot[static_cast<std::size_t>(i)];
+        if (j < 0 || pinned[static_cast<std::size_t>(j)]) continue;
+        pinned[static_cast<std::size_t>(j)] = 1;
+        surface[bucket_of(nodes.material[static_cast<std::size_t>(i)], buckets)] -= norm(weighted[static_cast<std::size_t>(i)]) / Dim;
+        any = true;
+      }
+    }
+    return any;
+  };
+  double target_total = 0.0;
+  for (const double v : target) target_total += v;
+  std::vector<double> offset(moved.size(), 0.0);  // per node, the total so far
+  std::vector<Vec<Dim>> start(moved.size());
+  for (std::size_t k = 0; k < moved.size(); ++k) start[k] = nodes.x[static_cast<std::size_t>(moved[k])];
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    const auto current = volume();
+    std::vector<double> step(buckets, 0.0);
+    bool converged = true;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const double error = current[b] - target[b];
+      if (std::abs(error) <= 1e-12 * target_total || !(surface[b] > 1e-300)) continue;
+      step[b] = -error / surface[b];
+      converged = false;
+    }
+    if (converged) break;
+    const auto move = [&](bool commit) {
+      for (std::size_t k = 0; k < moved.size(); ++k) {
+        const auto i = static_cast<std::size_t>(moved[k]);
+        // Bounded per node: a remesh that changed the volume by more than a thin layer
+        // (a splash landing) is corrected only up to that layer.
+        const double limit = max_offset * nodes.h[i];
+        const double total = pinned[k] ? offset[k] : std::clamp(offset[k] + step[bucket_of(nodes.material[i], buckets)], -limit, limit);
+        nodes.x[i] = add(start[k], scale(direction[k], commit ? total : offset[k]));
+      }
+    };
+    move(true);
+    bool flipped = false;
+    for (int round = 0; round < 4; ++round) {
+      if (!pin_flipped()) break;
+      move(false);  // back to the last good offsets, then again without the pinned nodes
+      move(true);
+      flipped = round == 3;
+    }
+    if (flipped) {
+      move(false);
+      break;
+    }
+    for (std::size_t k = 0; k < moved.size(); ++k) {
+      const auto i = static_cast<std::size_t>(moved[k]);
+      offset[k] = dot(sub(nodes.x[i], start[k]), direction[k]);
+    }
+  }
+  stats.surface_nodes_moved = moved.size();
+  stats.max_surface_offset = 0.0;
+  for (std::size_t k = 0; k < moved.size(); ++k)
+    stats.max_surface_offset = std::max(stats.max_surface_offset, std::abs(offset[k]) / nodes.h[static_cast<std::size_t>(moved[k])]);
 }
 
 }  // namespace
@@ -487,13 +763,29 @@ template <int Dim>
 RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   RemeshStats stats;
-  if (settings.manage_nodes) manage_nodes<Dim>(mesh, mesh.nodes, settings, stats);
+  const std::size_t buckets = material_buckets(mesh);
+  PreviousMesh<Dim> previous = previous_mesh(mesh, buckets);
+  if (settings.manage_nodes) renumber_previous(previous, manage_nodes<Dim>(mesh, mesh.nodes, settings, stats));
   Triangulation<Dim> t;
   build<Dim>(t, mesh.nodes);
   stats.seconds_delaunay = seconds_since(start);
-  stats.nodes_removed += drop_duplicates<Dim>(t, mesh.nodes);
+  renumber_previous(previous, drop_duplicates<Dim>(t, mesh.nodes, stats));
   filter_cells<Dim>(t, mesh.nodes, settings.alpha, stats);
   extract<Dim>(t, mesh, stats);
+  if (!previous.elements.empty()) transfer_materials(mesh, previous, stats);
+  const auto sum = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (const double x : v) s += x;
+    return s;
+  };
+  stats.volume_rebuilt = stats.volume_after = sum(volume_per_bucket(mesh, buckets));
+  if (previous.valid) {
+    stats.volume_before = sum(previous.volume);
+    if (settings.conserve_volume) {
+      restore_volume(mesh, previous.volume, settings.max_surface_offset, stats);
+      stats.volume_after = sum(volume_per_bucket(mesh, buckets));
+    }
+  }
   stats.seconds_total = seconds_since(start);
   return stats;
 }

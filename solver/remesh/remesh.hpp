@@ -58,6 +58,8 @@ struct RemeshSettings {
   double removal_distance = 0.5;      // fraction of h below which an interior fluid node goes
   double insertion_size_ratio = 1.5;  // element size / h above which a node is inserted
   double insertion_edge_ratio = 1.15; // longest edge / (sqrt(Dim) h) above which a node is inserted
+  bool conserve_volume = true;        // restore each material's volume after the rebuild (see above)
+  double max_surface_offset = 0.25;   // bound of that correction per remesh, in units of a node's h
 };
 
 struct RemeshStats {
@@ -71,6 +73,12 @@ struct RemeshStats {
   std::size_t isolated_nodes = 0;
   std::size_t nodes_removed = 0;
   std::size_t nodes_inserted = 0;
+  // Volume (area in 2D) of the fluid: of the previous mesh over the nodes handed in (0 when
+  // there is none), of the rebuilt mesh, and after the volume correction.
+  double volume_before = 0.0, volume_rebuilt = 0.0, volume_after = 0.0;
+  std::size_t surface_nodes_moved = 0;  // by the volume correction
+  double max_surface_offset = 0.0;      // largest correction displacement / h of its node
+  std::size_t materials_transferred = 0;  // elements whose material came from the previous mesh
   double seconds_delaunay = 0.0;      // triangulation (first build)
   double seconds_total = 0.0;         // whole remesh
 };

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <random>
 #include <set>
@@ -190,8 +192,33 @@ TEST(Remesh, MixedElementsTakeTheMajorityMaterial) {
   mesh.nodes.material = {1, 0, 0};
   mesh.nodes.kind[2] = NodeKind::rigid_noslip;  // a tie 1-1 between fluid nodes: lowest index
   mesh.nodes.material[2] = -1;
+  mesh.elements = {};  // without a previous mesh (with one, its material is handed on)
   solver::remesh(mesh, filter_only());
   EXPECT_EQ(mesh.elements.material[0], 0);
+}
+
+// With a previous mesh, an element keeps the material it had, whatever its nodes vote: the
+// nodes on an interface belong to one material only, and a vote would move a layer of
+// elements to that material at every remesh.
+TEST(Remesh, ElementsKeepTheirMaterialThroughARemesh) {
+  auto mesh = empty_mesh<2>();
+  add_lattice<2>(mesh, {0, 0}, {4, 4}, 0.1, 0.1);
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) mesh.nodes.material[i] = mesh.nodes.x[i][1] < 0.25 ? 1 : 0;
+  solver::remesh(mesh, filter_only());
+  // The elements of the first row above y = 0.2 have two nodes at y = 0.2 (material 1)
+  // and vote 1; give the whole upper half material 0, as prep's part elements would.
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    double y = 0.0;
+    for (const auto i : mesh.elements.nodes[e]) y += mesh.nodes.x[i][1] / 3;
+    mesh.elements.material[e] = y < 0.2 ? 1 : 0;
+  }
+  const auto before = solver::measure_per_material(mesh);
+  EXPECT_NEAR(before[0], 0.4 * 0.2, 1e-12);
+  const auto stats = solver::remesh(mesh, filter_only());
+  EXPECT_EQ(stats.materials_transferred, mesh.elements.size());
+  const auto after = solver::measure_per_material(mesh);
+  EXPECT_NEAR(after[0], before[0], 1e-12);
+  EXPECT_NEAR(after[1], before[1], 1e-12);
 }
 
 ParticleMesh<3> perturbed_cube(unsigned seed, int n) {
@@ -308,6 +335,7 @@ double taylor_green_area_after(double end_time, bool manage, std::size_t& isolat
   add_lattice<2>(mesh, {0, 0}, {20, 20}, 0.05, 0.05);
   solver::RemeshSettings settings;
   settings.manage_nodes = manage;
+  settings.conserve_volume = false;  // node management alone (the correction would hide it)
   solver::remesh(mesh, settings);
   const double dt = 0.01;
   for (int step = 0; step < static_cast<int>(std::lround(end_time / dt)); ++step) {
@@ -340,6 +368,164 @@ TEST(Remesh, CoincidentFluidNodesAreMerged) {
   EXPECT_EQ(stats.isolated_nodes, 0u);
   for (const auto& element : mesh.elements.nodes)
     for (const auto i : element) ASSERT_LT(static_cast<std::size_t>(i), mesh.nodes.size());
+}
+
+}  // namespace
+}  // namespace slidewave
+
+namespace slidewave {
+namespace {
+
+using solver::NodeKind;
+using solver::ParticleMesh;
+using solver::Vec;
+
+// A water column of n^Dim cells of size h standing on a rigid floor, against rigid walls at
+// x = 0 (and y = 0 in 3D), spread by the flow v = s (x / (Dim - 1), [y / 2,] -z): divergence-free
+// and tangent to the floor and the walls, so the water keeps its volume EXACTLY while its front
+// runs along the floor over new floor nodes, where the remesher wets the floor, as in the dam
+// break. The nodes are advected by the exact solution (x e^(st / (Dim - 1)), z e^(-st)). With
+// two materials the half x < width / 2 against the wall is material 1, the interface plane of
+// nodes included (prep gives an interface node to the first part listed), the elements by the
+// part they lie in; both materials then have a free surface (the top) for the correction.
+// (With the interface horizontal, the lower material's only free surface is its front on the
+// floor, too small to take the wetting volume there: measured 6% in 2D, 12% in 3D.)
+struct Spreading {
+  double max_change = 0.0;              // max over the remeshes of |V - V0| / V0
+  std::vector<double> max_change_material;
+  std::size_t inserted = 0, remeshes = 0;
+};
+
+template <int Dim>
+Spreading spread_column(bool conserve, bool two_materials, bool vote_only = false) {
+  const int n = 8;
+  const double h = 0.05, height = n * h;
+  ParticleMesh<Dim> mesh;
+  mesh.material_names = {"water", "slide"};
+  auto add = [&](const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, std::int32_t material) {
+    auto& nd = mesh.nodes;
+    nd.x.push_back(x), nd.x_old.push_back(x), nd.v.push_back({}), nd.v_old.push_back({}), nd.normal.push_back(normal);
+    nd.p.push_back(0), nd.p_old.push_back(0), nd.kind.push_back(kind), nd.material.push_back(material);
+    nd.group.push_back(kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall);
+    nd.free_surface.push_back(0), nd.isolated.push_back(0), nd.h.push_back(h), nd.a.push_back({}), nd.p_rate.push_back(0);
+  };
+  // Lattice points i h, i in [0, 4n] horizontally and [0, n + 2] vertically.
+  std::array<int, Dim> i{};
+  while (true) {
+    Vec<Dim> x{};
+    for (int d = 0; d < Dim; ++d) x[d] = i[d] * h;
+    const int k = i[Dim - 1];
+    bool on_wall = false, beyond = false, inside = k >= 1 && k <= n;
+    Vec<Dim> normal{};
+    for (int d = 0; d < Dim - 1; ++d) {
+      if (i[d] == 0) on_wall = true, normal[d] = -1;
+      if (i[d] > n) inside = false;
+      if (i[d] > n + 2) beyond = true;
+    }
+    if (k == 0) {
+      normal = {};
+      normal[Dim - 1] = -1;
+      add(x, NodeKind::rigid_noslip, normal, -1);  // the floor, up to 4n
+    } else if (on_wall && !beyond) {
+      add(x, NodeKind::rigid_noslip, normal, -1);  // the walls, up to n + 2
+    } else if (inside) {
+      add(x, NodeKind::fluid, {}, two_materials && i[0] <= n / 2 ? 1 : 0);
+    }
+    int d = 0;
+    while (d < Dim && ++i[d] > (d == Dim - 1 ? n + 2 : 4 * n)) i[d++] = 0;
+    if (d == Dim) break;
+  }
+  solver::RemeshSettings settings;
+  settings.conserve_volume = conserve;
+  solver::remesh(mesh, settings);
+  if (two_materials)  // the elements by part, as prep gives them
+    for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+      double x = 0.0;
+      for (const auto node : mesh.elements.nodes[e]) x += mesh.nodes.x[node][0] / (Dim + 1);
+      mesh.elements.material[e] = x < height / 2 ? 1 : 0;
+    }
+  // The column wall to wall, plus the wedges Delaunay puts between its front and the floor.
+  const double volume0 = solver::total_measure(mesh);
+  EXPECT_NEAR(volume0, std::pow(height, Dim), 0.06 * std::pow(height, Dim));
+  const auto material0 = solver::measure_per_material(mesh);
+  Spreading result;
+  result.max_change_material.assign(2, 0.0);
+  const double s = 1.0, dt = 0.02;
+  double change = 0.0;
+  std::vector<double> material_change(2, 0.0);
+  for (int step = 1; step * dt <= std::log(2.0) / s * (Dim - 1) + 1e-9; ++step) {
+    for (std::size_t k = 0; k < mesh.nodes.size(); ++k) {
+      if (mesh.nodes.kind[k] != NodeKind::fluid) continue;
+      // Exact flow from the node's position one step ago (inserted nodes start mid-way).
+      auto& x = mesh.nodes.x[k];
+      for (int d = 0; d < Dim - 1; ++d) x[d] *= std::exp(s * dt / (Dim - 1));
+      x[Dim - 1] *= std::exp(-s * dt);
+    }
+    const double before = solver::total_measure(mesh);
+    const auto material_before = solver::measure_per_material(mesh);
+    if (vote_only) mesh.elements = {};  // no previous mesh: the majority of the nodes decides
+    const auto stats = solver::remesh(mesh, settings);
+    if (std::getenv("SLIDEWAVE_VERBOSE"))
+      std::printf("step %d: before %.6g rebuilt %.6g after %.6g moved %zu offset %.3g inserted %zu removed %zu\n", step,
+                  before / volume0, stats.volume_rebuilt / volume0, stats.volume_after / volume0, stats.surface_nodes_moved,
+                  stats.max_surface_offset, stats.nodes_inserted, stats.nodes_removed);
+    result.inserted += stats.nodes_inserted;
+    ++result.remeshes;
+    // The remeshes' own changes, summed: the rigid nodes do not follow the flow, which
+    // changes the volume a little between two remeshes (the test's, not the remesher's).
+    change += (solver::total_measure(mesh) - before) / volume0;
+    result.max_change = std::max(result.max_change, std::abs(change));
+    const auto material = solver::measure_per_material(mesh);
+    if (std::getenv("SLIDEWAVE_VERBOSE") && two_materials)
+      std::printf("  materials %+.3e %+.3e transferred %zu of %zu\n", (material[0] - material_before[0]) / material0[0],
+                  (material[1] - material_before[1]) / material0[1], stats.materials_transferred, mesh.elements.size());
+    for (std::size_t m = 0; m < 2 && two_materials; ++m) {
+      material_change[m] += (material[m] - material_before[m]) / material0[m];
+      result.max_change_material[m] = std::max(result.max_change_material[m], std::abs(material_change[m]));
+    }
+  }
+  return result;
+}
+
+// The dam break gained 8% of water by T = 2.6, all of it in the remeshes (bench/remesh
+// remesh_volume_audit: +9.9% from the remeshes, -1.7% from the scheme): wetting the floor ahead
+// of the front and filling the gaps the node insertion narrows at the free surface. The
+// volume correction restores each remesh's volume on the free surface.
+TEST(RemeshVolume, ASpreadingColumnKeepsItsArea) {
+  const auto conserved = spread_column<2>(true, false);
+  const auto raw = spread_column<2>(false, false);
+  std::printf("2D spreading column: max |dV| %.2e with the correction, %.2e without (%zu nodes inserted)\n",
+              conserved.max_change, raw.max_change, raw.inserted);
+  EXPECT_GT(raw.inserted, 0u) << "the flow stretches the mesh: nodes are inserted";
+  EXPECT_GT(raw.max_change, 0.01) << "without the correction the remesher changes the area (the test can fail)";
+  EXPECT_LT(conserved.max_change, 1e-6);
+}
+
+TEST(RemeshVolume, ASpreadingBlockKeepsItsVolumeIn3D) {
+  const auto conserved = spread_column<3>(true, false);
+  const auto raw = spread_column<3>(false, false);
+  std::printf("3D spreading column: max |dV| %.2e with the correction, %.2e without (%zu nodes inserted)\n",
+              conserved.max_change, raw.max_change, raw.inserted);
+  EXPECT_GT(raw.max_change, 0.01) << "without the correction the remesher changes the volume (the test can fail)";
+  // Not to round-off as in 2D (measured 3.1e-3): the Delaunay tetrahedra of the lattice
+  // include flat slivers at the surface, whose nodes the correction pins, and a few remeshes
+  // need more than the bounded offset.
+  EXPECT_LT(conserved.max_change, 0.01);
+}
+
+// Issue 4: each material within 2% over a whole run. The majority vote alone moves the
+// layer of elements above the interface row (nodes of the lower material) to the lower
+// material at the first remesh, and more as the mesh is rebuilt.
+TEST(RemeshVolume, TwoMaterialsKeepTheirVolumes) {
+  for (const bool three_d : {false, true}) {
+    const auto kept = three_d ? spread_column<3>(true, true) : spread_column<2>(true, true);
+    const auto vote = three_d ? spread_column<3>(true, true, true) : spread_column<2>(true, true, true);
+    std::printf("%dD two materials: max |dV| water %.2e slide %.2e; by the vote alone %.2e %.2e\n", three_d ? 3 : 2,
+                kept.max_change_material[0], kept.max_change_material[1], vote.max_change_material[0], vote.max_change_material[1]);
+    EXPECT_GT(std::max(vote.max_change_material[0], vote.max_change_material[1]), 0.05) << "the vote moves material";
+    EXPECT_LT(kept.max_change_material[0], 0.005);
+    EXPECT_LT(kept.max_change_material[1], 0.005);
+  }
 }
 
 }  // namespace

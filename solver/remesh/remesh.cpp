@@ -490,6 +490,7 @@ std::vector<std::int32_t> drop_duplicates(Triangulation<Dim>& t, Nodes<Dim>& nod
 template <int Dim>
 struct PreviousMesh {
   bool valid = false;                                    // the mesh handed in indexes these nodes
+  bool built_by_remesher = false;                        // it has boundary faces
   std::vector<double> volume;                            // per material bucket (material_buckets)
   std::vector<std::array<std::int32_t, Dim + 1>> elements;  // kept only with several materials
   std::vector<std::int32_t> material;
@@ -550,6 +551,7 @@ PreviousMesh<Dim> previous_mesh(const ParticleMesh<Dim>& mesh, std::size_t bucke
     for (const auto i : element)
       if (i < 0 || i >= n) return previous;  // not this cloud's mesh
   previous.valid = true;
+  previous.built_by_remesher = mesh.boundary.size() > 0;
   previous.volume = volume_per_bucket(mesh, buckets);
   if (several_materials(mesh)) {
     previous.elements = mesh.elements.nodes;
@@ -781,7 +783,11 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   stats.volume_rebuilt = stats.volume_after = sum(volume_per_bucket(mesh, buckets));
   if (previous.valid) {
     stats.volume_before = sum(previous.volume);
-    if (settings.conserve_volume) {
+    // Not on the first remesh of a mesh the remesher did not build (prep's part elements,
+    // no boundary faces): the Delaunay domain of the nodes, with the wedges where a free
+    // surface meets a wall, is the PFEM domain from then on, and giving those wedges' volume
+    // back would shift a lake's level (measured: 1.2 m on the 60 m Tujunga lake).
+    if (settings.conserve_volume && previous.built_by_remesher) {
       restore_volume(mesh, previous.volume, settings.max_surface_offset, stats);
       stats.volume_after = sum(volume_per_bucket(mesh, buckets));
     }

@@ -33,10 +33,35 @@
 // Node removal and insertion renumber the nodes: every Nodes array is compacted (survivors in
 // their previous order, then the inserted nodes), so callers index only by the new numbers.
 //
-// Element material for mixed water/slide simplices: the majority material of the simplex's
-// fluid nodes; a tie goes to the lowest material index (the first in the material table).
-// Rigid nodes do not vote. A kept wall wedge (no fluid node) takes the material of a
-// neighbouring kept simplex.
+// Element material, with several materials: the material of the previous mesh there. An
+// element that was already an element keeps its material; another takes the material of the
+// previous element holding its centroid (searched among those around its nodes). Nodes carry
+// one material each, so the nodes of an interface belong to one side only (prep gives them
+// to the first part listed): a vote of the nodes would move the layer of elements next to
+// the interface to that side at every remesh (3-5% of a material at the first step, issue 4).
+// Only where the previous mesh did not reach (new elements at the free surface, no previous
+// mesh) does the vote decide: the majority material of the simplex's fluid nodes, a tie to
+// the lowest material index; rigid nodes do not vote. A kept wall wedge (no fluid node) takes
+// the material of a neighbouring kept simplex. With one material nothing of this runs.
+//
+// Volume (RemeshSettings::conserve_volume): the rebuilt mesh does not cover exactly the
+// domain of the previous one. Measured on the 2D dam break (bench/remesh
+// remesh_volume_audit), the remeshes created +9.9% of the water by T = 2.6 (the scheme's
+// steps -1.7%): wetting the floor ahead of the front (a wedge floor-floor-fluid each time the
+// front passes a floor node), elements of one wall node and two surface nodes at the walls,
+// and the gaps that node insertion narrows at the free surface; a smaller alpha does not
+// remove them (1.15: +9.3%). So after the rebuild, the fluid nodes on the free surface (on a
+// face of fluid nodes only) move along their outward normal, by one offset per material
+// (Newton, the derivative being that material's free-surface measure), until each material
+// has the volume the previous mesh had over the same nodes: the remesh then conserves
+// volume, and the scheme's steps alone change it. Not on the first remesh of a mesh the
+// remesher did not build (prep's part elements, which only hand on their materials): the
+// first Delaunay domain, wedges included, is the PFEM domain. The offset is bounded by
+// max_surface_offset h per remesh (what is left stays), and a node whose move would turn a
+// flat sliver over is pinned. Kratos' PFEM offsets the free surface the same way against
+// the initial volume; here the reference is the previous mesh, so that the scheme's own
+// volume error stays visible. A material without free surface (a slide under water) keeps
+// its volume by the material rule above only.
 //
 // Orientation: elements are positively oriented (counter-clockwise triangles, tetrahedra with
 // positive volume); boundary faces are oriented with the outward normal (2D: edge a->b has

@@ -9,14 +9,13 @@ if(NOT SLIDEWAVE_PYTHON3 OR NOT SLIDEWAVE_MAKE)
 endif()
 
 # Known failing, reported by each case's validate.py but not asserted (run_lab_case.py checks
-# they still fail, so a fix shows up): the volume of each material within 2%. A spreading
-# layer gains volume at every remesh (more with more steps: the 2D slump doubles dt and gains
-# less), and mixed water/slide elements move 10-30% of a coarse slide's volume into the slide
-# at the first remesh (remesher's element material rule; issue 4's 2% is the target). The
-# slump's height at the wall follows its volume (+36% of volume at RES=ci); with the scheme
-# converging to its tolerances it ends at 0.048 m, inside 0.039 +- 0.0098 m.
+# they still fail, so a fix shows up): the volume of each material within 2%. Since the
+# remesher conserves each material's volume and hands element materials on (solver/remesh),
+# the first steps pass and what is left drifts in the scheme's steps or where a material
+# has no free surface to restore it on (the sand under water). The slump, which gained 37%
+# of volume with the earlier remesher and then reached the lubrication runout, now stops
+# short of it (0.30 m against 0.381 +- 10% at RES=ci, with 10% of volume drift left).
 set(volume_drift "volume drift over the run")
-set(first_step "volume change of the first step")
 
 function(lab_case name timeout)
   add_test(NAME validation.materials.${name}
@@ -26,10 +25,10 @@ function(lab_case name timeout)
   set_tests_properties(validation.materials.${name} PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
-lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
-lab_case(bingham-slump 300 --known-failing "${volume_drift}")
-lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}" "basal40: gravel ${volume_drift}")
-lab_case(rzadkiewicz-2d 600 --known-failing "${volume_drift}" "sand ${first_step}")
+lab_case(bingham-incline 300)
+lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final runout")
+lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}")
+lab_case(rzadkiewicz-2d 600 --known-failing "sand ${volume_drift}")
 
 # Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the
 # volumes (gravel +70-90%, water +23% at this size): what depends on the slide's shape under

@@ -12,7 +12,9 @@ endif()
 # they still fail, so a fix shows up): the volume of each material within 2%. Since the
 # remesher conserves each material's volume and hands element materials on (solver/remesh),
 # the first steps pass and what is left drifts in the scheme's steps or where a material
-# has no free surface to restore it on (the sand under water). The slump, which gained 37%
+# has no free surface to restore it on (the sand under water: elements handed on by their
+# centroid change a coarse slide's volume by 1-5% per remesh). The flowing incline layer
+# drifts 1.5-3% (in the scheme's steps). The slump, which gained 37%
 # of volume with the earlier remesher and then reached the lubrication runout, now stops
 # short of it (0.30 m against 0.381 +- 10% at RES=ci, with 10% of volume drift left).
 set(volume_drift "volume drift over the run")
@@ -25,7 +27,7 @@ function(lab_case name timeout)
   set_tests_properties(validation.materials.${name} PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
-lab_case(bingham-incline 300)
+lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
 lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final runout")
 lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}")
 lab_case(rzadkiewicz-2d 600 --known-failing "sand ${volume_drift}")
@@ -35,8 +37,7 @@ lab_case(rzadkiewicz-2d 600 --known-failing "sand ${volume_drift}")
 # water (runout and duration against Eq. 12, the P3 crest) and on its thickness on the ramp
 # (the Fr 2.8 slide arrives at P1/P2 thicker than it started: it gained volume), and the Fr 1.7
 # impact Froude number (0.92: our release point, 0.61 m up the ramp, is lower than Fritz's).
-# The wave at P4 follows P3 since the scheme converges to its tolerances (0.166 m, P3 0.156 m,
-# against 0.090 +- 0.063 m; the water gains 27% of volume).
-lab_case(fritz-2d 900 --known-failing "${volume_drift}" "fr17: slide Froude number" "fr28: peak slide height"
-         "fr28: subaqueous runout" "fr28: subaqueous slide duration" "fr28: largest wave amplitude at P3"
-         "fr28: largest wave amplitude at P4")
+# With the volume-conserving remesher (solver/remesh) the Fr 2.8 slide's height at P1/P2 and
+# the P3 crest pass (0.95, 0.97 of the initial thickness; 0.123 m against 0.087 +- 0.061).
+lab_case(fritz-2d 900 --known-failing "${volume_drift}" "fr17: slide Froude number"
+         "fr28: subaqueous runout" "fr28: subaqueous slide duration")

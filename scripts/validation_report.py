@@ -228,7 +228,7 @@ def main():
                 continue
             outcome["status"] = 0
             outcome["stopped"] = stopped
-        if args.no_run and not os.path.isfile(json_path):
+        if args.no_run and not os.path.isfile(json_path) and not os.path.isfile(outcome["log"]):
             outcome["not_run"] = "no out/validation.json: the case has not been run in this checkout"
             outcome["resolution"] = folder
             outcomes[name] = outcome

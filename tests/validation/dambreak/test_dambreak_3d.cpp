@@ -7,19 +7,14 @@
 // lattice: dambreak_tank.hpp) with `slidewave run`'s remesher settings, and the 2D dam
 // break of the same tank and lattice.
 //
-// TOLERANCES: the engine of this version does not meet that acceptance in 3D, at this
-// resolution or at the case's (cases/dambreak-3d/README.md), so the bounds below are GUARDS
-// against a broken run (a front off by a factor, a column that does not collapse, a blow-up),
-// not the acceptance. Measured here: the 3D front leads the experiment by +20..+31% (the 2D
-// run of the same lattice: -0.2..+18%), the 3D front is up to 28% ahead of the 2D one, and
-// the 3D water volume grows by 150% by T = 3 (2D: +17%): the remesher's alpha shape joins the
-// free surface to the side-wall nodes above it and node insertion fills those elements, and
-// the extra water pushes the front. With the remesher's volume correction in progress
-// (measured with its work tree at this resolution: front -8..+18%, volume +5.6%, 3D up to
-// 13% ahead of 2D) these are to be tightened towards the targets. Since the scheme converges
-// to its tolerances (mesh-scale bulk tangent), the 3D front jumps ahead early: +48..51% at
-// T = 0.83-0.85, then +14..40% (2D of the same lattice: -0.1..+18%), 3D up to 36% ahead of
-// 2D, volume +140% (2D +14%): the front guard is 0.55 until the remesher's volume work lands.
+// TOLERANCES: the engine of this version does not meet that acceptance in 3D, so the bounds
+// below are GUARDS against a broken run, set from what main measures (converging scheme,
+// volume-conserving remesher), not the acceptance. Measured here: the 3D front jumps ahead
+// early, +48..51% at T = 0.83-0.85 and +40% up to T = 1.6, then within -7..+15% (the 2D run
+// of the same lattice: -5.9..+11%); the 3D front is up to 38% ahead of the 2D one; the 3D
+// water volume grows by 8.1% by T = 3 (2D: 1.8%). Before the conserving remesher the 3D
+// volume grew by 140% (the alpha shape joins the free surface to the side-wall nodes above
+// it); the early front jump in 3D remains to be explained.
 #include "dambreak_tank.hpp"
 
 #include <gtest/gtest.h>
@@ -30,8 +25,8 @@ namespace slidewave::solver::testing {
 namespace {
 
 constexpr double kFront = 0.55;      // target 0.10
-constexpr double kAgainst2d = 0.40;  // target 0.03
-constexpr double kVolume = 2.00;     // target 0.02
+constexpr double kAgainst2d = 0.45;  // target 0.03
+constexpr double kVolume = 0.10;     // target 0.02
 
 DamBreakTank ci_tank() {
   DamBreakTank tank;  // a = 0.05715 m, column a x 2a

@@ -6,11 +6,10 @@
 // [0.8, 3], the water volume within 2%. This test runs h = L/10 on a lattice
 // (dambreak_tank.hpp) with `slidewave run`'s remesher settings.
 //
-// TOLERANCES: the engine of this version does not meet that acceptance here, so the bounds
-// below are GUARDS against a broken run, not the acceptance. Measured with the converging
-// scheme: the front leads the experiment by +7..+18% (growing with T) and the water volume
-// grows by 9.6% by T = 3, as in the Martin & Moyce tests; the case's h = L/20 does no better
-// on the front (cases/dambreak-koshizuka-2d/README.md).
+// TOLERANCES: the volume is asserted at the acceptance (measured with the converging scheme
+// and the volume-conserving remesher: 1.8% by T = 3). The front is not within 10% yet: it
+// leads the experiment by +5.5..+13.4% (most at T = 1.15), so its bound is 15% until the
+// front is (the refinement study of cases/dambreak-2d shows the lead does not shrink with h).
 #include "dambreak_tank.hpp"
 
 #include <gtest/gtest.h>
@@ -20,8 +19,8 @@
 namespace slidewave::solver::testing {
 namespace {
 
-constexpr double kFront = 0.25;   // target 0.10
-constexpr double kVolume = 0.15;  // target 0.02
+constexpr double kFront = 0.15;   // target 0.10
+constexpr double kVolume = 0.02;  // the acceptance
 
 TEST(DamBreakKoshizuka2d, SurgeFrontFollowsKoshizukaOka) {
   DamBreakTank tank;

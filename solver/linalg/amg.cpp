@@ -116,21 +116,18 @@ SparseMatrix tentative_prolongator(const std::vector<int>& owner, int count, int
   return T;
 }
 
-// Largest eigenvalue of D^-1 A (similar to an SPD matrix, so real and positive) by power
-// iteration from a fixed start vector: deterministic, 1.1 x the estimate for safety.
+// Upper bound of the largest eigenvalue of D^-1 A: its largest absolute row sum (Gershgorin).
+// A power iteration underestimated it on K (wide spectrum, 12 steps): the Chebyshev smoother
+// then amplifies the modes above its interval, and CG needed 802 iterations to 1e-3 on the
+// 10k-node K where this bound gives 48 (Jacobi-CG: 172; bench/solver/README.md).
 double largest_eigenvalue(const SparseMatrix& A, const Vector& inverse_diagonal) {
-  Vector x(A.rows());
-  for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i));
-  double lambda = 1.0;
-  for (int k = 0; k < 12; ++k) {
-    const double norm = x.norm();
-    if (!(norm > 0.0)) break;
-    x /= norm;
-    Vector y = inverse_diagonal.cwiseProduct(A * x);
-    lambda = y.norm();
-    x.swap(y);
+  double bound = 0.0;
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    double sum = 0.0;
+    for (SparseMatrix::InnerIterator it(A, r); it; ++it) sum += std::abs(it.value());
+    bound = std::max(bound, sum * inverse_diagonal[r]);
   }
-  return 1.1 * lambda;
+  return bound > 0.0 ? bound : 1.0;
 }
 
 }  // namespace

@@ -41,6 +41,11 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   scheme.momentum_solver.kind = linalg::solver_kind_from_name(momentum);
   scheme.pressure_solver.kind = linalg::solver_kind_from_name(pressure);
   scheme.momentum_solver.tolerance = scheme.pressure_solver.tolerance = 1e-8;
+  // K may be solved loosely: the scheme recomputes its residual at every nonlinear
+  // iteration, so an inexact velocity increment only costs iterations (measured here).
+  if (const char* tolerance = std::getenv("BENCH_MOMENTUM_TOLERANCE")) scheme.momentum_solver.tolerance = std::atof(tolerance);
+  scheme.momentum_solver.reuse_preconditioner = scheme.pressure_solver.reuse_preconditioner =
+      std::getenv("BENCH_REUSE_PRECONDITIONER") != nullptr;
   scheme.refactorize_momentum_every_iteration = std::getenv("BENCH_FACTORIZE_ONCE") == nullptr;
   TimeSettings time;
   time.dt = 1.0e-3;
@@ -77,7 +82,7 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   (void)remesh_seconds;
   const int n = std::max(steps - 1, 1);
   std::printf("SUMMARY dim %d nodes %zu threads %d solvers %s/%s: %.3f s/step (remesh %.3f, assembly %.3f, "
-              "momentum %.3f, pressure %.3f, other %.3f), %.4f s per step per 1000 nodes, %.0f nodes/s, "
+              "momentum %.3f, pressure %.3f, other %.3f: attempts cut back and bookkeeping), %.4f s per step per 1000 nodes, %.0f nodes/s, "
               "%.1f nonlinear iterations/step, %.1f / %.1f solver iterations per nonlinear iteration\n",
               Dim, nodes, threads, momentum.c_str(), pressure.c_str(), total / n, remesh_total / n, assembly / n,
               msolve / n, psolve / n, (total - remesh_total - assembly - msolve - psolve) / n,

@@ -2,18 +2,19 @@
 // tank 5a, structured initial mesh, remeshing every step with the default settings).
 // The case's acceptance is the surge front within 10% of both digitized Martin & Moyce
 // series for T in [0.8, 3] and the water volume within 2%. This resolution does NOT meet
-// it: measured with the remesher of this version (node insertion at long-edge midpoints),
-// the front leads the experiment by +11..14% at T = 0.85, +19..21% at 1.21, +12..14% at
-// 1.6-2.0 and +8..10% at 2.3-2.55 (the same at 20 cells across, and with free-slip walls),
-// and the water volume grows steadily to +9.3% by T = 2.6: the remeshes add +10.6%, the
-// scheme itself loses 1.3% (the FIC continuity's O(dt) volume defect: -0.8% at dt = 0.5 ms,
-// -2.5% at 2 ms). So this test guards against a broken scheme (a front off by a factor, a
-// column that does not collapse, mass appearing or vanishing by more than 10%) at 25% and
-// 10%, on T in [0.8, 2.6] to keep CI short; the acceptance itself is checked by the case.
+// the front: it leads the experiment by +11..14% at T = 0.85, +19..21% at 1.21, +12..14%
+// at 1.6-2.0 and +8..10% at 2.3-2.55 (the same at 20 cells across, and with free-slip
+// walls). The volume does meet it since the remesher conserves each material's volume
+// (remesh.hpp): max |dV| 0.73% to T = 2.6 here (1 and 2 threads), the scheme's own loss (the FIC
+// continuity's O(dt) volume defect: -0.8% at dt = 0.5 ms, -2.6% at the CFL dt; before that
+// remesher the remeshes added +10%). So the volume is asserted at the acceptance, 2%, and
+// the front guards against a broken scheme (a front off by a factor, a column that does
+// not collapse) at 25%, on T in [0.8, 2.6] to keep CI short; the front's acceptance
+// itself is checked by the case.
 //
 // The nonlinear iteration must converge to the paper's tolerances (1e-4): with the bulk
-// tangent sized on the mesh scale (two_step_scheme.hpp) 139 of the 141 steps do, in 7-10
-// iterations, and the last two end at 2e-4 (before: every step ran to max_iterations and
+// tangent sized on the mesh scale (two_step_scheme.hpp) 140 of the 141 steps do, in 7-10
+// iterations, and the last one ends near 2e-4 (before: every step ran to max_iterations and
 // was accepted at e_p ~ 3e-3). At least 90% of the steps converging guards that.
 #include "dambreak_run.hpp"
 
@@ -37,7 +38,7 @@ TEST(DamBreak2d, SurgeFrontFollowsMartinMoyce) {
   std::printf("max |volume change| %.3g over %zu steps, %zu converged to the tolerances\n", max_volume_change,
               samples.size(), to_tolerance);
   EXPECT_GE(static_cast<double>(to_tolerance), 0.9 * static_cast<double>(samples.size()));
-  EXPECT_LT(max_volume_change, 0.10);
+  EXPECT_LT(max_volume_change, 0.02);
   for (const std::string series : {"a1", "a2"}) {
     const auto data = read_martin_moyce(SLIDEWAVE_DATA_DIR "/experiments/martin_moyce_1952_pysph.csv", series);
     ASSERT_FALSE(data.empty());

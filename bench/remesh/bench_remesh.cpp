@@ -90,22 +90,14 @@ solver::ParticleMesh<2> cloud2d(std::size_t n) {
   for (int i = 0; i < side; ++i)
     for (int j = 0; j < side; ++j) {
       const bool rigid = j == 0 || i == 0 || i == side - 1;
-      solver::Vec<2> x{i * h + (rigid ? 0.0 : jitter(random)), j * h + (rigid ? 0.0 : jitter(random))};
-      nodes.x.push_back(x);
-      nodes.x_old.push_back(x);
-      nodes.v.push_back({});
-      nodes.v_old.push_back({});
-      nodes.normal.push_back(j == 0 ? solver::Vec<2>{0, -1} : i == 0 ? solver::Vec<2>{-1, 0} : i == side - 1 ? solver::Vec<2>{1, 0} : solver::Vec<2>{});
-      nodes.p.push_back(0.0);
-      nodes.p_old.push_back(0.0);
-      nodes.kind.push_back(rigid ? solver::NodeKind::rigid_noslip : solver::NodeKind::fluid);
-      nodes.group.push_back(rigid ? solver::BoundaryGroup::wall : solver::BoundaryGroup::none);
-      nodes.material.push_back(rigid ? -1 : 0);
-      nodes.free_surface.push_back(0);
-      nodes.isolated.push_back(0);
-      nodes.h.push_back(h);
-      nodes.a.push_back({});
-      nodes.p_rate.push_back(0.0);
+      solver::NodeValues<2> node;
+      node.x = {i * h + (rigid ? 0.0 : jitter(random)), j * h + (rigid ? 0.0 : jitter(random))};
+      node.normal = j == 0 ? solver::Vec<2>{0, -1} : i == 0 ? solver::Vec<2>{-1, 0} : i == side - 1 ? solver::Vec<2>{1, 0} : solver::Vec<2>{};
+      node.kind = rigid ? solver::NodeKind::rigid_noslip : solver::NodeKind::fluid;
+      node.group = rigid ? solver::BoundaryGroup::wall : solver::BoundaryGroup::none;
+      node.material = rigid ? -1 : 0;
+      node.h = h;
+      nodes.push_back(node);
     }
   return mesh;
 }

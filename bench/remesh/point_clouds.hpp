@@ -32,21 +32,14 @@ inline solver::ParticleMesh<3> water_block(std::size_t target, unsigned seed = 1
         else if (i == n - 1) normal = {1, 0, 0};
         else if (j == 0) normal = {0, -1, 0};
         else if (j == n - 1) normal = {0, 1, 0};
-        nodes.x.push_back(x);
-        nodes.x_old.push_back(x);
-        nodes.v.push_back({});
-        nodes.v_old.push_back({});
-        nodes.normal.push_back(normal);
-        nodes.p.push_back(0.0);
-        nodes.p_old.push_back(0.0);
-        nodes.kind.push_back(rigid ? solver::NodeKind::rigid_noslip : solver::NodeKind::fluid);
-        nodes.group.push_back(rigid ? solver::BoundaryGroup::wall : solver::BoundaryGroup::none);
-        nodes.material.push_back(rigid ? -1 : 0);
-        nodes.free_surface.push_back(0);
-        nodes.isolated.push_back(0);
-        nodes.h.push_back(h);
-        nodes.a.push_back({});
-        nodes.p_rate.push_back(0.0);
+        solver::NodeValues<3> node;
+        node.x = x;
+        node.normal = normal;
+        node.kind = rigid ? solver::NodeKind::rigid_noslip : solver::NodeKind::fluid;
+        node.group = rigid ? solver::BoundaryGroup::wall : solver::BoundaryGroup::none;
+        node.material = rigid ? -1 : 0;
+        node.h = h;
+        nodes.push_back(node);
       }
   return mesh;
 }

@@ -168,24 +168,15 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
     const bool rigid = group[n] != BoundaryGroup::none;
     if (!rigid && !in_volume[n]) continue;
     new_index[n] = static_cast<std::int32_t>(nodes.x.size());
-    const Vec<Dim> x = point_of<Dim>(msh.nodes[n]);
-    nodes.x.push_back(x);
-    nodes.x_old.push_back(x);
-    const Vec<Dim> v = rigid ? Vec<Dim>{} : velocity[n];  // walls are fixed
-    nodes.v.push_back(v);
-    nodes.v_old.push_back(v);
-    nodes.p.push_back(0.0);
-    nodes.p_old.push_back(0.0);
-    nodes.kind.push_back(!rigid ? NodeKind::fluid : group[n] == BoundaryGroup::slip ? NodeKind::rigid_slip : NodeKind::rigid_noslip);
-    nodes.group.push_back(group[n]);
-    nodes.material.push_back(rigid ? -1 : material[n]);
-    nodes.free_surface.push_back(0);
-    nodes.isolated.push_back(0);
+    NodeValues<Dim> node;  // a: the scheme sets the initial acceleration (gravity)
+    node.x = point_of<Dim>(msh.nodes[n]);
+    if (!rigid) node.v = velocity[n];  // walls are fixed
+    node.kind = !rigid ? NodeKind::fluid : group[n] == BoundaryGroup::slip ? NodeKind::rigid_slip : NodeKind::rigid_noslip;
+    node.group = group[n];
+    node.material = rigid ? -1 : material[n];
     const double length = norm(normal[n]);
-    nodes.normal.push_back(rigid && length > 0.0 ? scale(normal[n], 1.0 / length) : Vec<Dim>{});
-    nodes.h.push_back(0.0);
-    nodes.a.push_back(Vec<Dim>{});  // the scheme sets the initial acceleration (gravity)
-    nodes.p_rate.push_back(0.0);
+    if (rigid && length > 0.0) node.normal = scale(normal[n], 1.0 / length);
+    nodes.push_back(node);
   }
 
   // Mesh size: mean length of the distinct edges of the msh elements (volumes and rigid

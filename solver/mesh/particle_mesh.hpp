@@ -22,6 +22,24 @@ enum class NodeKind : std::uint8_t { fluid = 0, rigid_noslip = 1, rigid_slip = 2
 // Names of the physical groups of DESIGN.md, as integer tags on rigid nodes and faces.
 enum class BoundaryGroup : std::uint8_t { none = 0, terrain, basal, dam, wall, slip };
 
+// One node's values, to build a point cloud node by node (prep's mesh reader, test and
+// benchmark meshes): Nodes::push_back fills every array from it, so a field added to Nodes
+// gets its default here once, not in every builder. The step-start copies (x_old, v_old,
+// p_old) start equal to x, v, p; free_surface and isolated are the remesher's to set.
+template <int Dim>
+struct NodeValues {
+  Vec<Dim> x{};
+  Vec<Dim> v{};
+  Vec<Dim> normal{};
+  Vec<Dim> a{};
+  double p = 0.0;
+  double p_rate = 0.0;
+  double h = 0.0;
+  NodeKind kind = NodeKind::fluid;
+  BoundaryGroup group = BoundaryGroup::none;
+  std::int32_t material = 0;
+};
+
 template <int Dim>
 struct Nodes {
   std::vector<Vec<Dim>> x;          // current position (m)
@@ -43,6 +61,24 @@ struct Nodes {
   std::vector<double> p_rate;       // dp/dt at the end of the last step (Pa/s)
 
   std::size_t size() const { return x.size(); }
+
+  void push_back(const NodeValues<Dim>& node) {
+    x.push_back(node.x);
+    x_old.push_back(node.x);
+    v.push_back(node.v);
+    v_old.push_back(node.v);
+    normal.push_back(node.normal);
+    p.push_back(node.p);
+    p_old.push_back(node.p);
+    kind.push_back(node.kind);
+    group.push_back(node.group);
+    material.push_back(node.material);
+    free_surface.push_back(0);
+    isolated.push_back(0);
+    h.push_back(node.h);
+    a.push_back(node.a);
+    p_rate.push_back(node.p_rate);
+  }
 };
 
 template <int Dim>

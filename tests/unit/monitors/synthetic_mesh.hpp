@@ -24,19 +24,11 @@ ParticleMesh<Dim> box_mesh(const Vec<Dim>& lo, const Vec<Dim>& hi, const std::ar
       const int ik = (id / stride[k]) % (n[k] + 1);
       x[k] = lo[k] + (hi[k] - lo[k]) * ik / n[k];
     }
-    nodes.x.push_back(x);
-    nodes.x_old.push_back(x);
-    nodes.v.push_back(Vec<Dim>{});
-    nodes.v_old.push_back(Vec<Dim>{});
-    nodes.normal.push_back(Vec<Dim>{});
-    nodes.p.push_back(0.0);
-    nodes.p_old.push_back(0.0);
-    nodes.kind.push_back(NodeKind::fluid);
-    nodes.group.push_back(BoundaryGroup::none);
-    nodes.material.push_back(material);
-    nodes.free_surface.push_back(0);
-    nodes.isolated.push_back(0);
-    nodes.h.push_back((hi[0] - lo[0]) / n[0]);
+    NodeValues<Dim> node;
+    node.x = x;
+    node.material = material;
+    node.h = (hi[0] - lo[0]) / n[0];
+    nodes.push_back(node);
   }
   auto add = [&](const std::array<std::int32_t, Dim + 1>& e) {
     mesh.elements.nodes.push_back(e);

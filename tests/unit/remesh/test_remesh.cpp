@@ -21,22 +21,15 @@ using solver::Vec;
 // Appends a node with every Nodes field filled.
 template <int Dim>
 void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, double h, Vec<Dim> v = {}, double p = 0.0) {
-  auto& n = mesh.nodes;
-  n.x.push_back(x);
-  n.x_old.push_back(x);
-  n.v.push_back(v);
-  n.v_old.push_back(v);
-  n.normal.push_back({});
-  n.p.push_back(p);
-  n.p_old.push_back(p);
-  n.kind.push_back(kind);
-  n.group.push_back(kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall);
-  n.material.push_back(kind == NodeKind::fluid ? 0 : -1);
-  n.free_surface.push_back(0);
-  n.isolated.push_back(0);
-  n.h.push_back(h);
-  n.a.push_back({});
-  n.p_rate.push_back(0.0);
+  solver::NodeValues<Dim> node;
+  node.x = x;
+  node.v = v;
+  node.p = p;
+  node.kind = kind;
+  node.group = kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall;
+  node.material = kind == NodeKind::fluid ? 0 : -1;
+  node.h = h;
+  mesh.nodes.push_back(node);
 }
 
 template <int Dim>
@@ -403,11 +396,14 @@ Spreading spread_column(bool conserve, bool two_materials, bool vote_only = fals
   ParticleMesh<Dim> mesh;
   mesh.material_names = {"water", "slide"};
   auto add = [&](const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, std::int32_t material) {
-    auto& nd = mesh.nodes;
-    nd.x.push_back(x), nd.x_old.push_back(x), nd.v.push_back({}), nd.v_old.push_back({}), nd.normal.push_back(normal);
-    nd.p.push_back(0), nd.p_old.push_back(0), nd.kind.push_back(kind), nd.material.push_back(material);
-    nd.group.push_back(kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall);
-    nd.free_surface.push_back(0), nd.isolated.push_back(0), nd.h.push_back(h), nd.a.push_back({}), nd.p_rate.push_back(0);
+    solver::NodeValues<Dim> node;
+    node.x = x;
+    node.normal = normal;
+    node.kind = kind;
+    node.group = kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall;
+    node.material = material;
+    node.h = h;
+    mesh.nodes.push_back(node);
   };
   // Lattice points i h, i in [0, 4n] horizontally and [0, n + 2] vertically.
   std::array<int, Dim> i{};

@@ -39,16 +39,15 @@ inline MaterialTable water_table() {
 
 template <int Dim>
 void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, double h) {
-  auto& n = mesh.nodes;
-  n.x.push_back(x);
-  n.v.push_back(Vec<Dim>{});
-  n.normal.push_back(normal);
-  n.kind.push_back(kind);
-  n.group.push_back(kind == NodeKind::fluid ? BoundaryGroup::none
-                                            : (kind == NodeKind::rigid_slip ? BoundaryGroup::slip : BoundaryGroup::wall));
-  n.material.push_back(kind == NodeKind::fluid ? 0 : -1);
-  n.h.push_back(h);
-  n.p.push_back(0.0);
+  NodeValues<Dim> node;
+  node.x = x;
+  node.normal = normal;
+  node.kind = kind;
+  node.group = kind == NodeKind::fluid ? BoundaryGroup::none
+                                       : (kind == NodeKind::rigid_slip ? BoundaryGroup::slip : BoundaryGroup::wall);
+  node.material = kind == NodeKind::fluid ? 0 : -1;
+  node.h = h;
+  mesh.nodes.push_back(node);
 }
 
 // 2D: nodes (i h, j h); elements: each cell split along alternating diagonals.

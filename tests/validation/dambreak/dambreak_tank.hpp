@@ -18,6 +18,7 @@
 #include "solver/materials/material.hpp"
 #include "solver/remesh/remesh.hpp"
 #include "solver/time/pfem_simulation.hpp"
+#include "../../unit/solver/column_meshes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,17 +55,6 @@ struct SurgeSample {
   double volume_change = 0.0;  // (V - V0) / V0, V0 the initial column
 };
 
-inline MaterialTable dambreak_water() {
-  MaterialTable table;
-  Material water;
-  water.name = "water";
-  water.density = 1000.0;
-  water.viscosity = 1.0e-3;
-  water.bulk_modulus = 2.1e9;
-  table.materials.push_back(water);
-  return table;
-}
-
 // The lattice axes: 0 along the tank, Dim - 1 up, 1 across in 3D.
 template <int Dim>
 std::array<int, Dim> lattice_counts(const DamBreakTank& tank, double h, bool whole_tank) {
@@ -89,7 +79,6 @@ ParticleMesh<Dim> make_dambreak_tank(const DamBreakTank& tank) {
   if constexpr (Dim == 3) step[1] = tank.depth / n_tank[1];
 
   ParticleMesh<Dim> mesh;
-  auto& nodes = mesh.nodes;
   std::array<int, Dim> index{};
   for (;;) {
     Vec<Dim> x, normal{};
@@ -114,21 +103,13 @@ ParticleMesh<Dim> make_dambreak_tank(const DamBreakTank& tank) {
     }
     const bool in_column = index[0] <= n_column[0] && index[Dim - 1] <= n_column[Dim - 1];
     if (walls > 0 || in_column) {
-      nodes.x.push_back(x);
-      nodes.v.push_back(Vec<Dim>{});
-      nodes.p.push_back(0.0);
-      nodes.h.push_back(h);
       NodeKind kind = NodeKind::fluid;
       // Where two walls meet a node has no single normal: it holds the fluid both ways.
       if (walls > 1)
         kind = NodeKind::rigid_noslip;
       else if (walls == 1)
         kind = slip_side ? NodeKind::rigid_slip : tank.wall_kind;
-      nodes.kind.push_back(kind);
-      nodes.normal.push_back(walls == 1 ? normal : Vec<Dim>{});
-      nodes.group.push_back(kind == NodeKind::fluid ? BoundaryGroup::none
-                                                    : (kind == NodeKind::rigid_slip ? BoundaryGroup::slip : BoundaryGroup::wall));
-      nodes.material.push_back(kind == NodeKind::fluid ? 0 : -1);
+      add_node<Dim>(mesh, x, kind, walls == 1 ? normal : Vec<Dim>{}, h);
     }
     int d = 0;
     while (d < Dim && ++index[d] > n_tank[d]) index[d++] = 0;
@@ -158,7 +139,7 @@ std::vector<SurgeSample> run_dambreak_tank(const DamBreakTank& tank, const DamBr
   time.dt = run.dt;
   time.threads = run.threads;
   const RemeshSettings remesh_settings;
-  PfemSimulation<Dim> simulation(make_dambreak_tank<Dim>(tank), dambreak_water(), scheme, time,
+  PfemSimulation<Dim> simulation(make_dambreak_tank<Dim>(tank), water_table(), scheme, time,
                                  [remesh_settings](ParticleMesh<Dim>& m) { remesh<Dim>(m, remesh_settings); });
   const double volume0 = tank.width * tank.height * (Dim == 3 ? tank.depth : 1.0);
   std::vector<SurgeSample> samples;

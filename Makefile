@@ -37,10 +37,12 @@ demo: build-cli
 # (RES=... overrides), aggregated into docs/validation.md (generated, never edited by hand).
 # A resolution its case declares unable to finish here yet is reported "not run" (FORCE=1
 # runs it); a case still running after TIMEOUT seconds (default 3600) is stopped and reported.
+# CASES="a b" runs those cases only (the report still lists every case, the others as their
+# last make left them); THREADS=1 runs every case with one worker thread.
 validate: build-cli
 	@/usr/bin/python3 scripts/validation_report.py --slidewave $(abspath $(BUILD_DIR))/cli/slidewave \
 	  $(if $(RES),--res $(RES)) $(foreach c,$(CASES),--case $(c)) $(if $(FORCE),--force) \
-	  $(if $(TIMEOUT),--timeout $(TIMEOUT))
+	  $(if $(TIMEOUT),--timeout $(TIMEOUT)) $(if $(THREADS),--threads $(THREADS))
 
 bench: build
 	@$(MAKE) --no-print-directory -C bench BUILD_DIR=$(abspath $(BUILD_DIR))

@@ -10,6 +10,9 @@
 #   VARIANT_<res>     scripts/case_variant.py overrides of every case file of that resolution
 #   VARIANT_<res>_<run> overrides of one run only
 #   VALIDATE          the case's script: `$(VALIDATE) RES_DIR out/validation.json`
+#   NOT_RUN_<res>     optional: why that resolution cannot finish on the project's machine yet
+#                     (measured figures, one line): `make validate` at the top reports it as
+#                     "not run" (cases/README.md, rule 6; `make validate` here always runs it)
 #
 # Each run of each resolution lives in its own folder WORK/RES/RUN/ (case.toml, the .geo,
 # then build/, run/, logs/*.time), so runs and resolutions never overwrite each other.
@@ -32,7 +35,7 @@ $(error RES must be one of: $(RESOLUTIONS) (got '$(RES)'))
 endif
 W := $(WORK)/$(RES)
 
-.PHONY: all case prep run validate clean clean-all
+.PHONY: all case prep run validate validate-plan clean clean-all
 all: validate
 
 case: $(foreach r,$(RUNS),$(W)/$(r)/case.toml)
@@ -65,6 +68,15 @@ $(W)/%/logs/run.time: $(W)/%/logs/prep.time
 
 $(WORK)/out/validation.json: $(foreach r,$(RUNS),$(W)/$(r)/logs/run.time) $(VALIDATE) $(SCRIPTS)/validation_tools.py $(LAB_DIR)/lab_tools.py
 	$(PYTHON) $(VALIDATE) $(W) $@
+
+# For scripts/validation_report.py (as in pipeline.mk): the resolution folder (its RUN/
+# subfolders hold the runs), why it is not run (empty when it is expected to finish), then
+# "res: reason" for each other resolution declared not to finish.
+validate-plan:
+	$(info $(W))
+	$(info $(NOT_RUN_$(RES)))
+	$(foreach r,$(filter-out $(RES),$(RESOLUTIONS)),$(if $(NOT_RUN_$(r)),$(info $(r): $(NOT_RUN_$(r)))))
+	@:
 
 clean:
 	rm -rf $(W) $(WORK)/out

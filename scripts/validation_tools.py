@@ -74,10 +74,11 @@ def _seconds(clock):
 
 
 def _portable(command):
-    """The timed command with the executable by its name only (the reports are committed:
-    no machine paths), e.g. `slidewave run --threads 2 demo/case.toml`."""
+    """The timed command with every absolute path by its name only (the reports are
+    committed: no machine paths; the executable may follow `nice -n 10`), e.g.
+    `slidewave run --threads 2 demo/case.toml`."""
     words = command.split()
-    return " ".join([os.path.basename(w) if i == 0 else w for i, w in enumerate(words)
+    return " ".join([os.path.basename(w) if i == 0 or w.startswith("/") else w for i, w in enumerate(words)
                      if not (i > 0 and w.startswith("--progress"))])
 
 

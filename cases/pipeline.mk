@@ -20,6 +20,8 @@ SLIDEWAVE ?= $(abspath $(dir $(lastword $(MAKEFILE_LIST)))../build/cli/slidewave
 PYTHON ?= /usr/bin/python3
 SLIDEWAVE_FLAGS ?= --progress=never --overwrite
 RUN_FLAGS ?=
+# THREADS=N: the run's worker threads (overrides the case's [solver] threads), as in lab.mk.
+THREADS ?=
 TIME := /usr/bin/time -v -o
 # OpenMP threads that wait sleep instead of spinning: on a machine shared with other jobs a
 # spinning thread takes the CPU the working one needs. Measured on the Vajont demo (10 steps,
@@ -54,7 +56,7 @@ $(R)/logs/prep.time: $(R)/case.toml $(INPUTS) $(wildcard $(SLIDEWAVE))
 	@mv $@.partial $@
 
 $(R)/logs/run.time: $(R)/logs/prep.time $(R)/case.toml
-	$(TIME) $@.partial $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) $(RUN_FLAGS) $(R)/case.toml
+	$(TIME) $@.partial $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) $(if $(THREADS),--threads $(THREADS)) $(RUN_FLAGS) $(R)/case.toml
 	@mv $@.partial $@
 
 $(R)/logs/post.time: $(R)/logs/run.time

@@ -105,8 +105,7 @@ def make_args(repo, name, args):
     if args.res:
         result.append(f"RES={args.res}")
     if args.threads:
-        # pipeline.mk passes RUN_FLAGS to `slidewave run`; lab.mk takes THREADS.
-        result += [f"RUN_FLAGS=--threads {args.threads}", f"THREADS={args.threads}"]
+        result.append(f"THREADS={args.threads}")  # cases/pipeline.mk and cases/lab.mk
     return result
 
 

@@ -23,7 +23,7 @@ RES_2D_medium := demo
 .PHONY: run-2d
 run-2d:
 	@$(MAKE) --no-print-directory -C ../dambreak-2d RES=$(RES_2D_$(RES)) SLIDEWAVE=$(SLIDEWAVE) PYTHON=$(PYTHON) \
-	  RUN_FLAGS="$(RUN_FLAGS)" run
+	  THREADS=$(THREADS) RUN_FLAGS="$(RUN_FLAGS)" run
 out/validation.json: run-2d
 
 # The shared measurements of the issue-3 lab cases.

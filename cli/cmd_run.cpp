@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "cli/app.hpp"
@@ -40,6 +41,7 @@
 #include "solver/output/snapshot_series.hpp"
 #include "solver/remesh/remesh.hpp"
 #include "solver/time/pfem_simulation.hpp"
+#include "solver/time/rigid_surface.hpp"
 
 namespace slidewave::cli {
 namespace {
@@ -127,6 +129,26 @@ std::vector<double> scheme_row(const solver::StepReport& r, const solver::Partic
 // cloud, energies with the lumped element mass rho V_e / (Dim + 1) per node (the scheme's
 // nodal mass, which it only assembles inside a step). No step yet: dt, iterations and
 // cut-backs are 0, the residuals NaN.
+// The rigid faces of prep's mesh (the groups that are rigid walls by definition: DESIGN, Solver),
+// each once even where groups share an entity, in the frame of the point cloud.
+template <int Dim>
+std::vector<typename solver::RigidSurface<Dim>::Face> rigid_faces(const formats::MshFile& msh) {
+  const auto& faces = msh.elements_of_dim(Dim - 1);
+  std::vector<char> rigid(faces.size(), 0);
+  for (const char* group : {"terrain", "basal", "dam", "wall", "slip"})
+    for (const auto f : msh.elements_in_group(Dim - 1, group)) rigid[f] = 1;
+  std::vector<typename solver::RigidSurface<Dim>::Face> out;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (!rigid[f]) continue;
+    typename solver::RigidSurface<Dim>::Face face{};
+    for (int k = 0; k < Dim; ++k)
+      for (int d = 0; d < Dim; ++d) face[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] =
+          msh.nodes[static_cast<std::size_t>(faces.node(f, k))][static_cast<std::size_t>(d)];
+    out.push_back(face);
+  }
+  return out;
+}
+
 template <int Dim>
 solver::StepReport initial_report(const solver::ParticleMesh<Dim>& mesh, const solver::MaterialTable& materials,
                                   const std::array<double, 3>& gravity) {
@@ -332,7 +354,33 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   solver::RemeshSettings remesh_settings;
   remesh_settings.alpha = s.alpha;
   remesh_settings.wall_contact_distance = s.wall_contact_distance;
-  const auto remesh = [remesh_settings](solver::ParticleMesh<Dim>& m) { solver::remesh<Dim>(m, remesh_settings); };
+  // solver.volume_reference = "initial": the volume correction's target is each material's
+  // volume at t = 0 (the first row of monitors.h5, so a restart finds the same) minus what has
+  // left the domain since (the simulation's count, current when it remeshes: escaped nodes go
+  // just before). Empty until the t = 0 row exists: the first remesh is not corrected anyway.
+  struct VolumeReference {
+    std::vector<double> initial;
+    const solver::PfemSimulation<Dim>* simulation = nullptr;
+  };
+  const auto reference = std::make_shared<VolumeReference>();
+  const auto remesh = [remesh_settings, reference](solver::ParticleMesh<Dim>& m) {
+    auto settings = remesh_settings;
+    if (!reference->initial.empty()) {
+      settings.reference_volume = reference->initial;
+      if (reference->simulation) {
+        const auto escaped = reference->simulation->time_state().escaped_volume_per_material;
+        for (std::size_t k = 0; k < settings.reference_volume.size() && k < escaped.size(); ++k)
+          settings.reference_volume[k] -= escaped[k];
+      }
+    }
+    const auto stats = solver::remesh<Dim>(m, settings);
+    // The remesh's own volume change (-vv): before (previous mesh), rebuilt, after the correction.
+    spdlog::debug("remesh: fluid volume {:.6g} -> {:.6g} -> {:.6g}, {} surface / {} interface nodes moved "
+                  "(max {:.2f} / {:.2f} h), {} dropped as dry, {} isolated",
+                  stats.volume_before, stats.volume_rebuilt, stats.volume_after, stats.surface_nodes_moved,
+                  stats.interface_nodes_moved, stats.max_surface_offset, stats.max_interface_offset, stats.dropped_dry,
+                  stats.isolated_nodes);
+  };
 
   // The monitors: columns, and the rows and envelopes so far (a restart's, or t = 0's).
   solver::monitors::RunMonitors<Dim> monitors(monitor_spec);
@@ -379,11 +427,24 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     checkpoint_schedule.passed(0.0);
   }
 
+  if (s.volume_reference == "initial")
+    for (const auto& name : material_names) reference->initial.push_back(table.values("volume." + name).front());
   solver::PfemSimulation<Dim> simulation(std::move(mesh), materials, scheme, time, remesh);
+  reference->simulation = &simulation;
   // Nodes that leave the domain (the rigid nodes' box plus a margin) are removed and their
   // volume counted (escaped_volume.* columns), rather than flying on until they break a step.
   solver::EscapeDomain<Dim> escape;
   escape.enabled = true;
+  // Terrain cases: also the fluid nodes that got through the rigid surface (rigid_surface.hpp),
+  // more than a quarter of the mesh size under it.
+  std::shared_ptr<const solver::RigidSurface<Dim>> ground;
+  if (config.terrain) {
+    ground = std::make_shared<const solver::RigidSurface<Dim>>(rigid_faces<Dim>(formats::read_msh(msh_path)),
+                                                               0.25 * config.mesh.size);
+    escape.below_ground = [ground](const solver::Vec<Dim>& x) { return ground->below(x); };
+    spdlog::info("run: fluid nodes more than {:g} m under the {} rigid faces of the input mesh leave the domain",
+                 0.25 * config.mesh.size, ground->size());
+  }
   simulation.set_escape_domain(escape);
   if (restart) simulation.resume(restart->time);
 

@@ -655,6 +655,13 @@ void read_solver(Table& top, CaseConfig& config, int dimension) {
   s.cfl = table->number("cfl", s.cfl, positive);
   s.alpha = table->number("alpha", s.alpha, positive);
   s.wall_contact_distance = table->number("wall_contact_distance", s.wall_contact_distance, non_negative);
+  if (const auto reference = table->string("volume_reference")) {
+    if (*reference == "previous" || *reference == "initial")
+      s.volume_reference = *reference;
+    else
+      table->wrong(*table->find("volume_reference"), "volume_reference",
+                   fmt::format("unknown volume reference \"{}\"; known: previous, initial", *reference));
+  }
   s.velocity_tolerance = table->number("velocity_tolerance", s.velocity_tolerance, positive);
   s.pressure_tolerance = table->number("pressure_tolerance", s.pressure_tolerance, positive);
   if (auto x = table->integer("max_iterations", Range{1, HUGE_VAL})) s.max_iterations = *x;

@@ -1235,6 +1235,9 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
       for (std::size_t b = 0; b < buckets; ++b) {
         if (!free_surface) target[b] += uncovered[b];
         if (!transfer.empty()) target[b] -= transfer[b];
+        // An absolute target replaces the previous mesh's (remesh.hpp, reference_volume).
+        if (free_surface && b + 1 < buckets && b < settings.reference_volume.size() && settings.reference_volume[b] > 0.0)
+          target[b] = settings.reference_volume[b];
       }
       restore_volume(mesh, target, free_surface, interfaces, settings.max_surface_offset, stats);
       stats.volume_after = sum(volume_per_bucket(mesh, buckets));

@@ -119,6 +119,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "solver/mesh/particle_mesh.hpp"
 
@@ -138,6 +139,13 @@ struct RemeshSettings {
   // solver.wall_contact_distance).
   double wall_contact_distance = 0.0;
   bool balance_materials = true;      // balance each material's volume across material interfaces (see above)
+  // Absolute targets of the volume correction, by material index (case key
+  // solver.volume_reference = "initial"): when given (> 0 for a material), that material is
+  // brought back to it instead of to its volume in the previous mesh, so that the scheme's
+  // own volume error is given back as well, as Kratos' PFEM does against the initial volume.
+  // The caller passes the volume at t = 0 minus what has left the domain. Only where the free
+  // surface is corrected (not on the first remesh of prep's mesh), within max_surface_offset.
+  std::vector<double> reference_volume;
 };
 
 struct RemeshStats {

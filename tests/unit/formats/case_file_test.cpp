@@ -375,6 +375,19 @@ TEST(CaseFile, AnUnknownLinearSolverIsNamedWithTheKnownOnes) {
   EXPECT_EQ(problems[1].message, "must be a string (got an integer)");
 }
 
+TEST(CaseFile, TheVolumeReferenceIsPreviousOrInitial) {
+  TestFolder folder;
+  write_inputs(folder);
+  EXPECT_EQ(load_case(folder.write("default.toml", flume_case("default", "", ""))).solver.volume_reference, "previous");
+  EXPECT_EQ(load_case(folder.write("initial.toml", flume_case("initial", "", "volume_reference = \"initial\"\n")))
+                .solver.volume_reference,
+            "initial");
+  const auto problems = problems_of(folder.write("case.toml", flume_case("typo", "", "volume_reference = \"start\"\n")));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].key, "solver.volume_reference");
+  EXPECT_EQ(problems[0].message, "unknown volume reference \"start\"; known: previous, initial");
+}
+
 TEST(EditDistance, CountsInsertionsDeletionsAndSubstitutions) {
   EXPECT_EQ(edit_distance("", ""), 0u);
   EXPECT_EQ(edit_distance("density", "density"), 0u);

@@ -1,0 +1,51 @@
+// Below the ground: the test behind EscapeDomain::below_ground on terrain cases.
+//
+// A fluid node that gets through the rigid surface (the terrain, the failure surface under the
+// slide, the dam) is not held by anything on the other side: on the Vajont demo (60 m) a water
+// node at the north shore's contact line was driven into the flank at 5 s, and the water behind
+// it followed as a body with its own elements, falling under the terrain at 80-140 m/s (300
+// nodes under it by 19 s, the lake's volume growing by the elements that fall joins, dt cut by
+// the CFL limit to a tenth). Such a node is no longer part of the flow: it is removed as an
+// escaped node, its volume counted (escaped_nodes.hpp), before it drags more water with it.
+//
+// The test: a point is below the surface when the vertical ray up from it crosses the rigid
+// faces of the input mesh (prep's terrain, basal, dam and wall groups) an odd number of times,
+// counting only faces more than `depth` above the point. Real terrain is a height field except
+// the dam and vertical walls: no face above a point in the air, the terrain's face above a point
+// under it, the dam's crest above a point inside the dam; vertical faces (no plan area) never
+// count. `depth` keeps the nodes at the wall, which PFEM lets come a little past the faces
+// between rigid nodes, from being taken for escaped ones. A bucket grid in plan keeps a query
+// at a few faces.
+#pragma once
+
+#include "solver/mesh/particle_mesh.hpp"
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace slidewave::solver {
+
+template <int Dim>
+class RigidSurface {
+ public:
+  using Face = std::array<Vec<Dim>, Dim>;  // segments (2D) or triangles (3D); "up" is the last axis
+  RigidSurface(std::vector<Face> faces, double depth);
+
+  bool below(const Vec<Dim>& x) const;
+  std::size_t size() const { return faces_.size(); }
+
+ private:
+  // Height of the face above plan point x (false if x is outside its plan projection).
+  bool height_at(const Face& face, const Vec<Dim>& x, double& z) const;
+  std::size_t cell(int axis, double coordinate) const;
+
+  std::vector<Face> faces_;
+  double depth_;
+  // Plan grid: cells_per_axis^(Dim-1) buckets of face indices.
+  std::array<double, Dim> lower_{}, cell_size_{};
+  std::array<std::size_t, Dim> cells_{};
+  std::vector<std::vector<std::size_t>> buckets_;
+};
+
+}  // namespace slidewave::solver

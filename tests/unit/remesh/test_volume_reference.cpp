@@ -1,0 +1,96 @@
+// RemeshSettings::reference_volume (case key solver.volume_reference = "initial"): the volume
+// correction brings each material back to an absolute target, so that the volume the scheme's
+// steps lose (measured on the Vajont demo, 60 m: -0.01 % of the fluid per step at rest, -0.07 %
+// per step at 20 m/s, rock and water -5 % by 25 s, the remeshes themselves conserving) is given
+// back, not only what the remesh itself changes.
+//
+// The test's "scheme": between two remeshes every fluid node sinks towards the floor by 0.5 %
+// of its height, a loss of 0.5 % of each material per step that no remesh sees (its reference
+// is the previous mesh, at the moved nodes). A water column with a slide block in its left half,
+// both reaching the free surface, in a box with a floor and walls, 20 steps: -10 % without the
+// reference, each material within 0.1 % of its initial volume with it.
+#include "solver/remesh/remesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "solver/mesh/measures.hpp"
+
+namespace slidewave {
+namespace {
+
+using solver::NodeKind;
+using solver::ParticleMesh;
+using solver::Vec;
+
+ParticleMesh<2> column_with_block(int n, double h) {
+  ParticleMesh<2> mesh;
+  mesh.material_names = {"water", "slide"};
+  auto add = [&](Vec<2> x, NodeKind kind, Vec<2> normal, std::int32_t material) {
+    solver::NodeValues<2> node;
+    node.x = x;
+    node.normal = normal;
+    node.kind = kind;
+    node.group = kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall;
+    node.material = material;
+    node.h = h;
+    mesh.nodes.push_back(node);
+  };
+  for (int i = 0; i <= 2 * n; ++i)
+    for (int k = 0; k <= n + 2; ++k) {
+      const Vec<2> x{i * h, k * h};
+      if (k == 0) add(x, NodeKind::rigid_noslip, {0.0, -1.0}, -1);
+      else if (i == 0) add(x, NodeKind::rigid_noslip, {-1.0, 0.0}, -1);
+      else if (i == 2 * n) add(x, NodeKind::rigid_noslip, {1.0, 0.0}, -1);
+      else if (k <= n) add(x, NodeKind::fluid, {}, i <= n / 2 ? 1 : 0);
+    }
+  return mesh;
+}
+
+struct Drift {
+  double water = 0.0, slide = 0.0;  // relative volume change at the end
+};
+
+Drift sink_and_remesh(bool with_reference) {
+  const int n = 10;
+  const double h = 0.1;
+  auto mesh = column_with_block(n, h);
+  solver::RemeshSettings settings;
+  solver::remesh(mesh, settings);
+  // The elements by part, as prep gives them (the vote gives the interface row to one side).
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    double x = 0.0;
+    for (const auto node : mesh.elements.nodes[e]) x += mesh.nodes.x[static_cast<std::size_t>(node)][0] / 3.0;
+    mesh.elements.material[e] = x < (n / 2 + 0.5) * h ? 1 : 0;
+  }
+  mesh.nodes.x_old = mesh.nodes.x;
+  solver::remesh(mesh, settings);  // a mesh the remesher built: from now on the free surface is corrected
+  mesh.nodes.x_old = mesh.nodes.x;
+  const auto initial = solver::measure_per_material(mesh);
+  if (with_reference) settings.reference_volume = {initial[0], initial[1]};
+  for (int step = 0; step < 20; ++step) {
+    for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+      if (mesh.nodes.kind[i] == NodeKind::fluid) mesh.nodes.x[i][1] *= 0.995;
+    solver::remesh(mesh, settings);
+    mesh.nodes.x_old = mesh.nodes.x;
+  }
+  const auto final = solver::measure_per_material(mesh);
+  return {final[0] / initial[0] - 1.0, final[1] / initial[1] - 1.0};
+}
+
+TEST(RemeshVolumeReference, TheSchemesLossIsGivenBackToEachMaterial) {
+  const auto kept = sink_and_remesh(true);
+  const auto lost = sink_and_remesh(false);
+  std::printf("sinking column, 20 steps of -0.5%%: water %+.2e slide %+.2e with the reference, %+.2e %+.2e without\n",
+              kept.water, kept.slide, lost.water, lost.slide);
+  EXPECT_LT(lost.water, -0.05) << "without the reference the loss stays (the test can fail)";
+  EXPECT_LT(lost.slide, -0.05);
+  EXPECT_NEAR(kept.water, 0.0, 1e-3);
+  EXPECT_NEAR(kept.slide, 0.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace slidewave

@@ -370,12 +370,31 @@ def main():
             entry["note"] = (entry["note"] + caveat).lstrip("; ")
 
     # Volume conservation (issue 7): every step from the monitors, against prep's mesh volume.
+    # Nodes that leave the domain (over the dam and down the valley past the AOI's edge) are
+    # removed by the run and their volume counted (escaped_volume.* columns): that water was
+    # overtopped, not lost, and is added back. Only as much as has crossed the dam by then
+    # (the integral of Q+ at B) is credited, so that water lost some other way (through the
+    # terrain and out of the box under it) still shows as a loss.
     start_volume = {water: volumes.get(water_part, {}).get("mesh"), rock: volumes.get(rock_part, {}).get("mesh")}
+    over_dam = (np.concatenate([[0.0], np.cumsum(0.5 * (np.clip(np.nan_to_num(qb[1:]), 0, None)
+                                                        + np.clip(np.nan_to_num(qb[:-1]), 0, None)) * np.diff(t))])
+                if qb is not None and len(t) else None)
+    held = {}
+    for material in (water, rock):
+        column = f"volume.{material}"
+        if column not in monitors:
+            continue
+        escaped = monitors.get(f"escaped_volume.{material}", np.zeros_like(t))
+        credited = np.minimum(escaped, over_dam) if material == water and over_dam is not None else 0.0 * escaped
+        held[material] = (monitors[column] + credited, float(escaped[-1]) if len(escaped) else 0.0,
+                          float(credited[-1]) if len(escaped) else 0.0)
     for material in (water, rock):
         column = f"volume.{material}"
         if column in monitors:
-            drift = volume_drift(monitors[column], start_volume[material])
-            source = f"monitor column {column}, every step, against prep's mesh volume"
+            series, escaped, credited = held[material]
+            drift = volume_drift(series, start_volume[material])
+            source = (f"monitor column {column} + escaped volume that crossed the dam, every step, against "
+                      f"prep's mesh volume; escaped by the end {escaped:.3g} m3, credited {credited:.3g} m3")
         else:
             drift = volume_drift([s["volume_" + ("rock" if material == rock else "water")] for s in snaps])
             source = f"element volumes of {len(snaps)} snapshots"
@@ -386,8 +405,8 @@ def main():
     # that gives a mixed element one material?
     both = [f"volume.{water}", f"volume.{rock}"]
     if all(c in monitors for c in both) and all(start_volume.values()):
-        drift = volume_drift(monitors[both[0]] + monitors[both[1]], sum(start_volume.values()))
-        source = "monitor columns, every step, against prep's mesh volumes"
+        drift = volume_drift(held[water][0] + held[rock][0], sum(start_volume.values()))
+        source = "monitor columns + escaped volume that crossed the dam, every step, against prep's mesh volumes"
     else:
         drift = volume_drift([s["volume_rock"] + s["volume_water"] for s in snaps])
         source = "snapshots"

@@ -363,7 +363,19 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     const solver::PfemSimulation<Dim>* simulation = nullptr;
   };
   const auto reference = std::make_shared<VolumeReference>();
-  const auto remesh = [remesh_settings, reference](solver::ParticleMesh<Dim>& m) {
+  // Terrain cases: fluid nodes more than a quarter of the mesh size under the rigid faces of
+  // prep's mesh are lifted back onto them before each remesh (solver/time/rigid_surface.hpp).
+  std::shared_ptr<const solver::RigidSurface<Dim>> ground;
+  if (config.terrain) {
+    ground = std::make_shared<const solver::RigidSurface<Dim>>(rigid_faces<Dim>(formats::read_msh(msh_path)),
+                                                               0.25 * config.mesh.size);
+    spdlog::info("run: fluid nodes more than {:g} m under the {} rigid faces of the input mesh are lifted back onto them",
+                 0.25 * config.mesh.size, ground->size());
+  }
+  const auto remesh = [remesh_settings, reference, ground](solver::ParticleMesh<Dim>& m) {
+    if (ground)
+      if (const auto lifted = solver::lift_fluid_nodes(*ground, m.nodes, 0.05))
+        spdlog::debug("run: {} fluid nodes under the terrain lifted back onto it", lifted);
     auto settings = remesh_settings;
     if (!reference->initial.empty()) {
       settings.reference_volume = reference->initial;
@@ -435,16 +447,6 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   // volume counted (escaped_volume.* columns), rather than flying on until they break a step.
   solver::EscapeDomain<Dim> escape;
   escape.enabled = true;
-  // Terrain cases: also the fluid nodes that got through the rigid surface (rigid_surface.hpp),
-  // more than a quarter of the mesh size under it.
-  std::shared_ptr<const solver::RigidSurface<Dim>> ground;
-  if (config.terrain) {
-    ground = std::make_shared<const solver::RigidSurface<Dim>>(rigid_faces<Dim>(formats::read_msh(msh_path)),
-                                                               0.25 * config.mesh.size);
-    escape.below_ground = [ground](const solver::Vec<Dim>& x) { return ground->below(x); };
-    spdlog::info("run: fluid nodes more than {:g} m under the {} rigid faces of the input mesh leave the domain",
-                 0.25 * config.mesh.size, ground->size());
-  }
   simulation.set_escape_domain(escape);
   if (restart) simulation.resume(restart->time);
 

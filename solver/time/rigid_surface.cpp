@@ -1,5 +1,7 @@
 #include "solver/time/rigid_surface.hpp"
 
+#include "solver/mesh/geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -90,6 +92,13 @@ bool RigidSurface<Dim>::height_at(const Face& face, const Vec<Dim>& x, double& z
 
 template <int Dim>
 bool RigidSurface<Dim>::below(const Vec<Dim>& x) const {
+  double height = 0.0;
+  Vec<Dim> normal{};
+  return surface_over(x, height, normal);
+}
+
+template <int Dim>
+bool RigidSurface<Dim>::surface_over(const Vec<Dim>& x, double& height, Vec<Dim>& normal) const {
   if (faces_.empty()) return false;
   for (int d = 0; d + 1 < Dim; ++d)
     if (x[d] < lower_[d] || x[d] > lower_[d] + cell_size_[d] * static_cast<double>(cells_[d])) return false;
@@ -102,13 +111,44 @@ bool RigidSurface<Dim>::below(const Vec<Dim>& x) const {
   std::size_t bucket = cell(0, ray[0]);
   if constexpr (Dim == 3) bucket += cell(1, ray[1]) * cells_[0];
   int crossings = 0;
+  std::size_t lowest = faces_.size();
   for (const auto f : buckets_[bucket]) {
     double z = 0.0;
-    if (height_at(faces_[f], ray, z) && z > x[Dim - 1] + depth_) ++crossings;
+    if (!height_at(faces_[f], ray, z) || !(z > x[Dim - 1] + depth_)) continue;
+    ++crossings;
+    if (lowest == faces_.size() || z < height) height = z, lowest = f;
   }
-  return crossings % 2 == 1;
+  if (crossings % 2 == 0) return false;
+  const auto& face = faces_[lowest];
+  if constexpr (Dim == 2) {
+    normal = {-(face[1][1] - face[0][1]), face[1][0] - face[0][0]};
+  } else {
+    const Vec<3> a = sub(face[1], face[0]), b = sub(face[2], face[0]);
+    normal = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  }
+  if (normal[Dim - 1] < 0.0) normal = scale(normal, -1.0);
+  normal = scale(normal, 1.0 / std::sqrt(dot(normal, normal)));
+  return true;
 }
 
+template <int Dim>
+std::size_t lift_fluid_nodes(const RigidSurface<Dim>& surface, Nodes<Dim>& nodes, double clearance) {
+  std::size_t lifted = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes.kind[i] != NodeKind::fluid) continue;
+    double height = 0.0;
+    Vec<Dim> normal{};
+    if (!surface.surface_over(nodes.x[i], height, normal)) continue;
+    nodes.x[i][Dim - 1] = height + clearance * nodes.h[i];
+    const double into = dot(nodes.v[i], normal);
+    if (into < 0.0) nodes.v[i] = sub(nodes.v[i], scale(normal, into));
+    ++lifted;
+  }
+  return lifted;
+}
+
+template std::size_t lift_fluid_nodes<2>(const RigidSurface<2>&, Nodes<2>&, double);
+template std::size_t lift_fluid_nodes<3>(const RigidSurface<3>&, Nodes<3>&, double);
 template class RigidSurface<2>;
 template class RigidSurface<3>;
 

@@ -1,12 +1,17 @@
-// Below the ground: the test behind EscapeDomain::below_ground on terrain cases.
+// Below the ground: fluid nodes that got through the rigid surface of a terrain case.
 //
 // A fluid node that gets through the rigid surface (the terrain, the failure surface under the
 // slide, the dam) is not held by anything on the other side: on the Vajont demo (60 m) a water
 // node at the north shore's contact line was driven into the flank at 5 s, and the water behind
 // it followed as a body with its own elements, falling under the terrain at 80-140 m/s (300
 // nodes under it by 19 s, the lake's volume growing by the elements that fall joins, dt cut by
-// the CFL limit to a tenth). Such a node is no longer part of the flow: it is removed as an
-// escaped node, its volume counted (escaped_nodes.hpp), before it drags more water with it.
+// the CFL limit to a tenth). Removed as an escaped node (EscapeDomain::below_ground), such a
+// node takes the whole volume of its elements with it (escaped_nodes.hpp), most of which lies
+// above the ground: measured there, 7.7e6 m3 of water (5.8 %) by 16 s. So the run lifts it back
+// instead (lift_fluid_nodes, before each remesh): onto the face over it, `clearance` of its h
+// above, without the part of its velocity into the face. Nothing is lost, and the node is in
+// the flow again at the next remesh. The wall contact of the scheme's steps is the general
+// answer (a node never crosses a wall face); this is the backstop on terrain.
 //
 // The test: a point is below the surface when the vertical ray up from it crosses the rigid
 // faces of the input mesh (prep's terrain, basal, dam and wall groups) an odd number of times,
@@ -33,6 +38,9 @@ class RigidSurface {
   RigidSurface(std::vector<Face> faces, double depth);
 
   bool below(const Vec<Dim>& x) const;
+  // If x is below the surface (as above): the height of the lowest face over it, and that
+  // face's upward unit normal; false otherwise.
+  bool surface_over(const Vec<Dim>& x, double& height, Vec<Dim>& normal) const;
   std::size_t size() const { return faces_.size(); }
 
  private:
@@ -47,5 +55,9 @@ class RigidSurface {
   std::array<std::size_t, Dim> cells_{};
   std::vector<std::vector<std::size_t>> buckets_;
 };
+
+// Lifts every fluid node below `surface` (see above); returns how many were lifted.
+template <int Dim>
+std::size_t lift_fluid_nodes(const RigidSurface<Dim>& surface, Nodes<Dim>& nodes, double clearance);
 
 }  // namespace slidewave::solver

@@ -11,3 +11,11 @@ add_test(NAME regression.pipeline.tujunga
                  --work ${CMAKE_CURRENT_BINARY_DIR}/tujunga)
 set_tests_properties(regression.pipeline.tujunga PROPERTIES TIMEOUT 600)
 
+
+# The Vajont case at its demo mesh (60 m), the first 4 s of the event: the slide starts and
+# the volumes hold (run_vajont.py). About 20 s of CPU.
+add_test(NAME regression.pipeline.vajont
+         COMMAND ${SLIDEWAVE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_vajont.py
+                 --slidewave $<TARGET_FILE:slidewave> --repo ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/vajont)
+set_tests_properties(regression.pipeline.vajont PROPERTIES TIMEOUT 600)

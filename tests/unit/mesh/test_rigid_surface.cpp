@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
+
+#include "solver/mesh/geometry.hpp"
 
 namespace slidewave {
 namespace {
@@ -44,6 +47,30 @@ TEST(RigidSurface, PointsUnderTheTerrainOrInsideTheDamAreBelow) {
   // (4, 10)) and under a node of four: counted once, not twice.
   EXPECT_TRUE(ground.below({2.0, 5.0, -1.0}));
   EXPECT_TRUE(ground.below({0.0, 0.0, -1.0}));
+}
+
+TEST(RigidSurface, ANodeUnderTheFloorIsLiftedOntoItWithoutItsVelocityIntoIt) {
+  const solver::RigidSurface<3> ground(valley_with_dam(), 0.05);
+  solver::Nodes<3> nodes;
+  solver::NodeValues<3> node;
+  node.h = 1.0;
+  node.x = {2.0, 3.0, -0.5};  // under the floor z = 0.2 there
+  node.v = {1.0, 2.0, -3.0};
+  nodes.push_back(node);
+  node.x = {2.0, 3.0, 1.0};  // in the lake: stays
+  nodes.push_back(node);
+  node.kind = solver::NodeKind::rigid_noslip;
+  node.x = {2.0, 3.0, -0.5};  // rigid nodes are never moved
+  nodes.push_back(node);
+  EXPECT_EQ(solver::lift_fluid_nodes(ground, nodes, 0.05), 1u);
+  // (1e-8: the ray goes up from a point moved off the plan by 3e-9, on a slope of 0.1)
+  EXPECT_NEAR(nodes.x[0][2], 0.2 + 0.05, 1e-8);
+  // The floor's normal is (-0.1, 0, 1) / |.|: no velocity into it is left, the rest is kept.
+  const solver::Vec<3> n{-0.1 / std::sqrt(1.01), 0.0, 1.0 / std::sqrt(1.01)};
+  EXPECT_NEAR(solver::dot(nodes.v[0], n), 0.0, 1e-12);
+  EXPECT_NEAR(nodes.v[0][1], 2.0, 1e-12);
+  EXPECT_EQ(nodes.x[1][2], 1.0);
+  EXPECT_EQ(nodes.x[2][2], -0.5);
 }
 
 TEST(RigidSurface, ASlopeIn2D) {

@@ -60,6 +60,9 @@ PAPER = "Franci et al., Vajont Part 1"
 STOPPED_SPEED = 2.0   # m/s: 90 % of the rock slower than this counts as stopped
 STILL_ROCK = 0.5      # m/s: the slide has not started while 90 % of its nodes are slower
 STILL_WATER = 1.0     # m/s: a lake at rest (hydrostatic) has no speed; 1 m/s is numerical noise
+FAR_FROM_ROCK = 500.0  # m: when the rock moves from the first snapshot on, the lake "at rest" is the
+                       # water this far from every rock node at the first snapshot (a wave from
+                       # the slide needs more than 1 s to get there: sqrt(g d) ~ 45 m/s at 200 m)
 
 
 def read_monitors(path):
@@ -99,6 +102,8 @@ def snapshot_series(run_dir, rock, water):
             "rock_p90": float(np.percentile(speed[rock_nodes], 90)) if rock_nodes.any() else math.nan,
             "rock_mean": float(speed[rock_nodes].mean()) if rock_nodes.any() else math.nan,
             "water_p90": float(np.percentile(speed[water_nodes], 90)) if water_nodes.any() else math.nan,
+            "water_speed": speed[water_nodes],
+            "rock_xyz": x[rock_nodes],
             "volume_rock": float(volume[element_material == index.get(rock, -2)].sum()),
             "volume_water": float(volume[element_material == index.get(water, -2)].sum()),
             "water_xyz": x[water_nodes],
@@ -322,10 +327,18 @@ def main():
     # the wave quantities below numbers of the solver's error, not of the slide.
     still = [snap["water_p90"] for snap in snaps if snap["rock_p90"] < STILL_ROCK and snap["time"] > 0]
     lake_speed = float(np.nanmax(still)) if still else None
+    how = f"{len(still)} snapshots with the rock's 90th percentile below {STILL_ROCK:g} m/s"
+    first = next((snap for snap in snaps if snap["time"] > 0), None)
+    if not still and first is not None and len(first["rock_xyz"]):
+        # The slide moves from the first snapshot on: the water far from it must still be at rest.
+        from scipy.spatial import cKDTree
+        far = cKDTree(first["rock_xyz"]).query(first["water_xyz"])[0] > FAR_FROM_ROCK
+        if far.any():
+            lake_speed = float(np.percentile(first["water_speed"][far], 90))
+        how = (f"the rock moved from the first snapshot on: the {int(far.sum())} water nodes farther than "
+               f"{FAR_FROM_ROCK:g} m from the rock at t = {first['time']:g} s")
     q.append(vt.at_most("lake at rest while the rock is still (water speed, 90th percentile)", lake_speed,
-                        STILL_WATER, "m/s", "0 (hydrostatic lake)",
-                        f"{len(still)} snapshots with the rock's 90th percentile below {STILL_ROCK:g} m/s"
-                        if still else "the rock moved from the first snapshot on"))
+                        STILL_WATER, "m/s", "0 (hydrostatic lake)", how))
     lake_moved_alone = lake_speed is not None and lake_speed > STILL_WATER
     caveat = "; the lake moved before the slide did: not the slide's wave" if lake_moved_alone else ""
 

@@ -1,13 +1,21 @@
 // bench_solver: time per PFEM step of a collapsing water column (the dam break's first
-// steps, with remeshing every step), split into remesh / assembly / momentum solve /
-// pressure solve, for a given dimension, node count, thread count and linear solvers.
+// steps, with remeshing every step), split into remesh / assembly / momentum (K) and
+// pressure (H) solves, each split into symbolic analysis / numeric factorization (or
+// preconditioner setup) / solves, for a given dimension, node count, thread count and
+// linear solvers.
 //
 //   bench_solver DIM NODES THREADS STEPS [momentum_solver] [pressure_solver]
-//   e.g. bench_solver 3 50000 2 5 cg_jacobi cholmod
-// BENCH_FACTORIZE_ONCE=1: factorize K once per step (SchemeSettings::refactorize_momentum_every_iteration).
-// Solvers: cg_jacobi, cg_ic, cholmod. Prints one line of figures per step and a summary:
-// seconds per step and per 1000 nodes, nodes per second, nonlinear and CG iterations.
-// Compare configurations as ratios measured in one session (the machine is shared).
+//   e.g. OMP_WAIT_POLICY=PASSIVE bench_solver 3 50000 2 5 cholmod cholmod
+// Solvers: cholmod, cg_jacobi, cg_ic, cg_amg. Environment:
+//   BENCH_FACTORIZE_ONCE=1         K factorized once per step (SchemeSettings::refactorize_momentum_every_iteration)
+//   BENCH_REUSE_FACTORIZATION=1    cholmod keeps its factor as a CG preconditioner (SolverSettings::reuse_factorization)
+//   BENCH_REUSE_PRECONDITIONER=1   iterative solvers keep their preconditioner
+//   BENCH_MOMENTUM_TOLERANCE=x     relative residual of K's iterative solves (default 1e-8, like H's)
+// Set OMP_WAIT_POLICY=PASSIVE as the slidewave executable does (cli/main.cpp).
+// Prints one line per step (wall and process CPU seconds, the split, iterations) and the
+// means of steps 2..STEPS: seconds per step and per 1000 nodes, nodes per second.
+// Compare configurations as ratios measured in one session (the machine is shared); on a
+// loaded machine the CPU seconds of a 1-thread run are the steadier figure.
 #include "column_meshes.hpp"
 #include "solver/remesh/remesh.hpp"
 
@@ -15,9 +23,53 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 
 using namespace slidewave::solver;
+
+namespace {
+
+// Seconds of one step (or a sum of steps) by part; `other` (wall minus the parts) is the
+// attempts the time loop cut back and threw away, plus bookkeeping.
+struct Totals {
+  double wall = 0, cpu = 0, remesh = 0, assembly = 0;
+  double k_analyze = 0, k_factorize = 0, k_total = 0, h_analyze = 0, h_factorize = 0, h_total = 0;
+  long iterations = 0, k_iterations = 0, h_iterations = 0, cutbacks = 0;
+  void add(const Totals& o) {
+    wall += o.wall, cpu += o.cpu, remesh += o.remesh, assembly += o.assembly;
+    k_analyze += o.k_analyze, k_factorize += o.k_factorize, k_total += o.k_total;
+    h_analyze += o.h_analyze, h_factorize += o.h_factorize, h_total += o.h_total;
+    iterations += o.iterations, k_iterations += o.k_iterations, h_iterations += o.h_iterations;
+    cutbacks += o.cutbacks;
+  }
+};
+
+Totals totals_of(const StepReport& report) {
+  const auto& s = report.scheme;
+  Totals t;
+  t.remesh = report.remesh_seconds;
+  t.assembly = s.assembly_seconds;
+  t.k_analyze = s.momentum_analyze_seconds, t.k_factorize = s.momentum_factorize_seconds, t.k_total = s.momentum_solve_seconds;
+  t.h_analyze = s.pressure_analyze_seconds, t.h_factorize = s.pressure_factorize_seconds, t.h_total = s.pressure_solve_seconds;
+  t.iterations = s.iterations, t.k_iterations = s.momentum_solver_iterations, t.h_iterations = s.pressure_solver_iterations;
+  t.cutbacks = report.cutbacks;
+  return t;
+}
+
+// Means over n steps.
+void print(const Totals& t, int n) {
+  const double other = t.wall - t.remesh - t.assembly - t.k_total - t.h_total;
+  const double iterations = static_cast<double>(std::max(t.iterations, 1L));
+  std::printf("%.3f s wall, %.3f s CPU: remesh %.3f, assembly %.3f, K %.3f (analyze %.3f factorize %.3f solve %.3f), "
+              "H %.3f (analyze %.3f factorize %.3f solve %.3f), other %.3f; %.1f nonlinear iterations, "
+              "%.1f / %.1f solver iterations per nonlinear iteration, %.1f cut-backs\n",
+              t.wall / n, t.cpu / n, t.remesh / n, t.assembly / n, t.k_total / n, t.k_analyze / n, t.k_factorize / n,
+              (t.k_total - t.k_analyze - t.k_factorize) / n, t.h_total / n, t.h_analyze / n, t.h_factorize / n,
+              (t.h_total - t.h_analyze - t.h_factorize) / n, other / n, static_cast<double>(t.iterations) / n,
+              static_cast<double>(t.k_iterations) / iterations, static_cast<double>(t.h_iterations) / iterations,
+              static_cast<double>(t.cutbacks) / n);
+}
 
 template <int Dim>
 int run(long target_nodes, int threads, int steps, const std::string& momentum, const std::string& pressure) {
@@ -46,51 +98,44 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   if (const char* tolerance = std::getenv("BENCH_MOMENTUM_TOLERANCE")) scheme.momentum_solver.tolerance = std::atof(tolerance);
   scheme.momentum_solver.reuse_preconditioner = scheme.pressure_solver.reuse_preconditioner =
       std::getenv("BENCH_REUSE_PRECONDITIONER") != nullptr;
+  scheme.momentum_solver.reuse_factorization = scheme.pressure_solver.reuse_factorization =
+      std::getenv("BENCH_REUSE_FACTORIZATION") != nullptr;
   scheme.refactorize_momentum_every_iteration = std::getenv("BENCH_FACTORIZE_ONCE") == nullptr;
   TimeSettings time;
   time.dt = 1.0e-3;
   time.end_time = 1.0;
   time.threads = threads;
-  double remesh_seconds = 0.0;
   RemeshSettings remesh_settings;
   PfemSimulation<Dim> simulation(std::move(mesh), testing::water_table(), scheme, time,
                                  [&](ParticleMesh<Dim>& m) { remesh<Dim>(m, remesh_settings); });
-  double total = 0.0, assembly = 0.0, msolve = 0.0, psolve = 0.0, remesh_total = 0.0;
-  long iterations = 0, m_iterations = 0, p_iterations = 0;
+  Totals sum;
   std::size_t nodes = 0;
   for (int s = 0; s < steps; ++s) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     const auto report = simulation.step();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("step %d: %zu nodes %zu elements, %.3f s (remesh %.3f assembly %.3f momentum %.3f pressure %.3f), "
-                "%d iterations, solver iterations %d / %d, cut-backs %d\n",
-                s + 1, report.node_count, report.element_count, seconds, report.remesh_seconds,
-                report.scheme.assembly_seconds, report.scheme.momentum_solve_seconds,
-                report.scheme.pressure_solve_seconds, report.scheme.iterations,
-                report.scheme.momentum_solver_iterations, report.scheme.pressure_solver_iterations, report.cutbacks);
+    Totals one = totals_of(report);
+    one.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    one.cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    std::printf("step %d: %zu nodes %zu elements, cut-backs %d, ", s + 1, report.node_count, report.element_count,
+                report.cutbacks);
+    print(one, 1);
+    std::fflush(stdout);
     if (s == 0) continue;  // the first step pays the allocation of everything
-    total += seconds;
-    remesh_total += report.remesh_seconds;
-    assembly += report.scheme.assembly_seconds;
-    msolve += report.scheme.momentum_solve_seconds;
-    psolve += report.scheme.pressure_solve_seconds;
-    iterations += report.scheme.iterations;
-    m_iterations += report.scheme.momentum_solver_iterations;
-    p_iterations += report.scheme.pressure_solver_iterations;
+    sum.add(one);
     nodes = report.node_count;
   }
-  (void)remesh_seconds;
   const int n = std::max(steps - 1, 1);
-  std::printf("SUMMARY dim %d nodes %zu threads %d solvers %s/%s: %.3f s/step (remesh %.3f, assembly %.3f, "
-              "momentum %.3f, pressure %.3f, other %.3f: attempts cut back and bookkeeping), %.4f s per step per 1000 nodes, %.0f nodes/s, "
-              "%.1f nonlinear iterations/step, %.1f / %.1f solver iterations per nonlinear iteration\n",
-              Dim, nodes, threads, momentum.c_str(), pressure.c_str(), total / n, remesh_total / n, assembly / n,
-              msolve / n, psolve / n, (total - remesh_total - assembly - msolve - psolve) / n,
-              total / n / (static_cast<double>(nodes) / 1000.0), static_cast<double>(nodes) * n / total,
-              static_cast<double>(iterations) / n, static_cast<double>(m_iterations) / std::max(iterations, 1L),
-              static_cast<double>(p_iterations) / std::max(iterations, 1L));
+  const bool reused = scheme.momentum_solver.reuse_preconditioner || scheme.momentum_solver.reuse_factorization;
+  std::printf("SUMMARY dim %d nodes %zu threads %d solvers %s/%s%s, steps 2-%d, per step: ", Dim, nodes, threads,
+              momentum.c_str(), pressure.c_str(), reused ? " (reused)" : "", steps);
+  print(sum, n);
+  std::printf("SUMMARY %.4f s per step per 1000 nodes (wall), %.4f (CPU), %.0f nodes/s\n",
+              sum.wall / n / (static_cast<double>(nodes) / 1000.0), sum.cpu / n / (static_cast<double>(nodes) / 1000.0),
+              static_cast<double>(nodes) * n / sum.wall);
   return 0;
 }
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 5) {

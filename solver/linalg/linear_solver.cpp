@@ -1,6 +1,7 @@
 #include "solver/linalg/linear_solver.hpp"
 
 #include "solver/linalg/amg.hpp"
+#include "solver/linalg/thread_limit.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
@@ -40,47 +41,131 @@ class EigenCg final : public LinearSolver {
 
 // CHOLMOD reads a column-major lower triangle; our row-major symmetric matrix viewed
 // column-major is its own transpose, i.e. the same matrix: the values are copied as they are.
+//
+// With reuse_factorization, the numeric factor is kept for the later matrices of the same
+// pattern (the nonlinear iterations of a step), and a solve is conjugate gradients on the
+// current matrix preconditioned by that factor, to the relative residual `tolerance`: a
+// triangular solve pair per iteration instead of a factorization, which costs 20-30 such
+// solves on the 3D momentum matrix (bench/solver/README.md). The factor is refreshed at the
+// next factorize() when a solve needed more than refresh_iterations; when CG does not
+// converge in stale_iteration_limit iterations (matrices that change a lot between
+// iterations, e.g. elements close to flat), the solve is redone with a fresh factor and the
+// backend factorizes every time until the next analyze().
 class Cholmod final : public LinearSolver {
  public:
+  explicit Cholmod(const SolverSettings& settings) : settings_(settings) {}
   // An empty system (every fluid node has left the domain) is solved by the empty vector:
   // CHOLMOD refuses to analyze it, and Eigen's factorize() after a failed analysis
   // dereferences the missing factor (a crash instead of a failed step).
   void analyze(const SparseMatrix& matrix) override {
     copy_ = as_column_major(matrix);
-    analyzed_ = false;
+    analyzed_ = factored_ = refresh_ = gave_up_ = false;
     if (copy_.rows() == 0) return;
-    solver_.analyzePattern(copy_);
+    with_caller_thread_limit([&] { solver_.analyzePattern(copy_); });
     analyzed_ = solver_.info() == Eigen::Success;
   }
   void factorize(const SparseMatrix& matrix) override {
+    matrix_ = &matrix;
     if (!analyzed_) return;
-    // Same pattern as at analyze(): only the values are copied.
-    std::copy(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), copy_.valuePtr());
-    solver_.factorize(copy_);
+    if (reusing() && factored_ && !refresh_) return;
+    refactorize();
   }
   SolveStats solve(const Vector& rhs, Vector& solution) override {
     SolveStats stats;
     stats.iterations = 1;
     if (copy_.rows() == 0) {
       solution.resize(0);
-      stats.success = true;
       return stats;
     }
-    stats.success = analyzed_ && solver_.info() == Eigen::Success;
-    if (stats.success) solution = solver_.solve(rhs);
-    stats.success = stats.success && solver_.info() == Eigen::Success;
+    if (!analyzed_ || !factored_) {
+      stats.success = false;
+      return stats;
+    }
+    int stale_iterations = 0;
+    if (reusing() && stale()) {
+      stats = preconditioned_cg(rhs, solution);
+      if (stats.success) {
+        refresh_ = stats.iterations > refresh_iterations;
+        return stats;
+      }
+      stale_iterations = stats.iterations;
+      gave_up_ = true;
+      refactorize();
+      if (!factored_) return stats;
+    }
+    with_caller_thread_limit([&] { solution = solver_.solve(rhs); });
+    stats.iterations = stale_iterations + 1;
+    stats.relative_residual = 0.0;
+    stats.success = solver_.info() == Eigen::Success;
     return stats;
   }
   std::string name() const override { return "cholmod"; }
 
  private:
+  static constexpr int refresh_iterations = 4;
+  static constexpr int stale_iteration_limit = 10;
   using ColumnMajor = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   static Eigen::Map<const ColumnMajor> as_column_major(const SparseMatrix& m) {
     return Eigen::Map<const ColumnMajor>(m.rows(), m.cols(), m.nonZeros(), m.outerIndexPtr(),
                                          m.innerIndexPtr(), m.valuePtr());
   }
-  ColumnMajor copy_;
-  bool analyzed_ = false;
+  bool reusing() const { return settings_.reuse_factorization && !gave_up_; }
+  // Same pattern as at analyze(): only the values are copied.
+  void refactorize() {
+    std::copy(matrix_->valuePtr(), matrix_->valuePtr() + matrix_->nonZeros(), copy_.valuePtr());
+    with_caller_thread_limit([&] { solver_.factorize(copy_); });
+    factored_ = solver_.info() == Eigen::Success;
+    refresh_ = false;
+  }
+  // The factor is of other values than the matrix of the last factorize().
+  bool stale() const {
+    return !std::equal(matrix_->valuePtr(), matrix_->valuePtr() + matrix_->nonZeros(), copy_.valuePtr());
+  }
+  // CG from the initial guess in `x`, preconditioned by the factor; dot products serial
+  // (results independent of the thread count), products on all threads (row-major).
+  SolveStats preconditioned_cg(const Vector& rhs, Vector& x) const {
+    SolveStats stats;
+    stats.iterations = 0;
+    const SparseMatrix& A = *matrix_;
+    if (x.size() != rhs.size()) x.setZero(rhs.size());
+    const double rhs_norm = rhs.norm();
+    if (!(rhs_norm > 0.0)) {
+      x.setZero();
+      return stats;
+    }
+    const double target = settings_.tolerance * rhs_norm;
+    Vector r = rhs - A * x;
+    double r_norm = r.norm();
+    Vector z(rhs.size());
+    with_caller_thread_limit([&] { z = solver_.solve(r); });
+    Vector p = z, Ap(rhs.size());
+    double rz = r.dot(z);
+    while (r_norm > target && stats.iterations < stale_iteration_limit) {
+      Ap.noalias() = A * p;
+      const double pAp = p.dot(Ap);
+      if (!(pAp > 0.0)) break;
+      const double alpha = rz / pAp;
+      x += alpha * p;
+      r -= alpha * Ap;
+      r_norm = r.norm();
+      ++stats.iterations;
+      if (r_norm <= target) break;
+      with_caller_thread_limit([&] { z = solver_.solve(r); });
+      const double rz_next = r.dot(z);
+      p = z + (rz_next / rz) * p;
+      rz = rz_next;
+    }
+    stats.relative_residual = r_norm / rhs_norm;
+    stats.success = r_norm <= target && x.allFinite();
+    return stats;
+  }
+
+  SolverSettings settings_;
+  const SparseMatrix* matrix_ = nullptr;
+  ColumnMajor copy_;  // the pattern, and the values of the factor
+  bool analyzed_ = false, factored_ = false;
+  bool refresh_ = false;  // refactorize at the next factorize()
+  bool gave_up_ = false;  // the stale factor failed on this pattern: factorize every time
   Eigen::CholmodSupernodalLLT<ColumnMajor, Eigen::Upper> solver_;
 };
 
@@ -157,7 +242,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(const SolverSettings& settings)
       return std::make_unique<EigenCg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>>(
           settings, "cg_ic");
     case SolverKind::cholmod:
-      return std::make_unique<Cholmod>();
+      return std::make_unique<Cholmod>(settings);
     case SolverKind::cg_amg:
       return std::make_unique<AmgCg>(settings);
   }

@@ -32,6 +32,10 @@ struct SolverSettings {
   // so the preconditioner of the first one serves them all (the solves stay exact to the
   // tolerance: only the iteration count can grow).
   bool reuse_preconditioner = false;
+  // cholmod: keep the numeric factor across the matrices of one pattern and solve them by
+  // CG preconditioned with it, to `tolerance`, refactorizing when it no longer serves
+  // (linear_solver.cpp). Off: one factorization per factorize() and exact solves.
+  bool reuse_factorization = false;
 };
 
 struct SolveStats {

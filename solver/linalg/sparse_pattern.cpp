@@ -14,15 +14,22 @@ void AssemblyPattern<NPE>::build(int n_active_nodes, int block,
   const int n_elements = static_cast<int>(element_nodes.size());
 
   // Node -> elements (CSR), then each node's neighbours: the union of its elements' nodes.
-  std::vector<int> node_element_start(static_cast<std::size_t>(n_nodes_) + 1, 0);
+  auto& node_element_start = node_element_start_;
+  auto& node_elements = node_elements_;
+  node_element_start.assign(static_cast<std::size_t>(n_nodes_) + 1, 0);
   for (const auto& element : element_nodes)
     for (int node : element) ++node_element_start[static_cast<std::size_t>(node) + 1];
   for (int a = 0; a < n_nodes_; ++a) node_element_start[a + 1] += node_element_start[a];
-  std::vector<int> node_elements(static_cast<std::size_t>(node_element_start[n_nodes_]));
+  node_elements.resize(static_cast<std::size_t>(node_element_start[n_nodes_]));
+  node_local_.resize(node_elements.size());
   {
     std::vector<int> fill(node_element_start.begin(), node_element_start.end() - 1);
     for (int e = 0; e < n_elements; ++e)
-      for (int node : element_nodes[e]) node_elements[fill[node]++] = e;
+      for (int la = 0; la < NPE; ++la) {
+        const int k = fill[element_nodes[e][la]]++;
+        node_elements[k] = e;
+        node_local_[k] = static_cast<std::uint8_t>(la);
+      }
   }
   std::vector<std::vector<std::int32_t>> neighbours(static_cast<std::size_t>(n_nodes_));
 #pragma omp parallel for schedule(static)
@@ -90,31 +97,48 @@ int AssemblyPattern<NPE>::position(int node_a, int i, int node_b, int j) const {
   return static_cast<int>(it - columns_.begin());
 }
 
+// Row by row: the rows of node a sum, for each element of a in element order, the
+// element's entries of a's rows. Every entry gets its terms in element order, as a serial
+// scatter over the elements would add them, so the values are bitwise those of one thread.
 template <int NPE>
 void AssemblyPattern<NPE>::scatter(const std::vector<double>& element_values, SparseMatrix& matrix) const {
   double* values = matrix.valuePtr();
-  std::fill(values, values + matrix.nonZeros(), 0.0);
   const int m = element_matrix_size();
   const int packed = element_upper_size();
-  const int n_elements = element_count();
-  for (int e = 0; e < n_elements; ++e) {
-    const double* ke = element_values.data() + static_cast<std::size_t>(e) * packed;
-    const std::int32_t* offsets = element_offsets_.data() + static_cast<std::size_t>(e) * NPE * NPE;
-    const auto& nodes = element_nodes_[e];
-    for (int r = 0; r < m; ++r) {
-      const int la = r / block_, i = r % block_;
-      const int row_begin = row_start_[nodes[la]] + i * row_length_[nodes[la]];
-      for (int c = r; c < m; ++c) {
-        const int lb = c / block_, j = c % block_;
-        const double value = ke[upper_index(m, r, c)];
-        values[row_begin + offsets[la * NPE + lb] + j] += value;
-        if (c != r) {
-          const int row_c = row_start_[nodes[lb]] + j * row_length_[nodes[lb]];
-          values[row_c + offsets[lb * NPE + la] + i] += value;
-        }
+#pragma omp parallel for schedule(static)
+  for (int a = 0; a < n_nodes_; ++a) {
+    const int first_row = row_start_[a];
+    std::fill(values + first_row, values + first_row + row_length_[a] * block_, 0.0);
+    for (int k = node_element_start_[a]; k < node_element_start_[a + 1]; ++k) {
+      const int e = node_elements_[k];
+      const int la = node_local_[k];
+      const double* ke = element_values.data() + static_cast<std::size_t>(e) * packed;
+      const std::int32_t* offsets = element_offsets_.data() + (static_cast<std::size_t>(e) * NPE + la) * NPE;
+      for (int i = 0; i < block_; ++i) {
+        const int r = la * block_ + i;
+        double* row = values + first_row + i * row_length_[a];
+        for (int lb = 0; lb < NPE; ++lb)
+          for (int j = 0; j < block_; ++j) {
+            const int c = lb * block_ + j;
+            row[offsets[lb] + j] += ke[r <= c ? upper_index(m, r, c) : upper_index(m, c, r)];
+          }
       }
     }
   }
+}
+
+template <int NPE>
+void AssemblyPattern<NPE>::scatter(const std::vector<double>& element_values, Vector& vector) const {
+  const int m = element_matrix_size();
+  vector.resize(rows());
+#pragma omp parallel for schedule(static)
+  for (int a = 0; a < n_nodes_; ++a)
+    for (int i = 0; i < block_; ++i) {
+      double sum = 0.0;
+      for (int k = node_element_start_[a]; k < node_element_start_[a + 1]; ++k)
+        sum += element_values[static_cast<std::size_t>(node_elements_[k]) * m + node_local_[k] * block_ + i];
+      vector[a * block_ + i] = sum;
+    }
 }
 
 template class AssemblyPattern<3>;

@@ -6,8 +6,9 @@
 // therefore built once per mesh, and each assembly only writes numbers:
 //   1. element matrices are computed in parallel (OpenMP) into per-element storage
 //      (upper triangle only: K and H are symmetric);
-//   2. they are scattered into the matrix in element order, by one thread, so that the
-//      floating-point sums, and hence the results, do not depend on thread scheduling.
+//   2. each matrix row gathers them from the elements of its node, in element order, so
+//      that every entry is summed in the same order whatever the thread count (the order
+//      of a serial scatter in element order: the results are those of one thread).
 // Matrices are row-major and store both triangles: Eigen's CG then runs its sparse
 // matrix-vector products on all threads, and CHOLMOD reads the same arrays.
 #pragma once
@@ -50,6 +51,9 @@ class AssemblyPattern {
   // values: element_count() x element_upper_size() packed upper triangles, in element order.
   // Overwrites the values of `matrix` (which must come from make_matrix()).
   void scatter(const std::vector<double>& element_values, SparseMatrix& matrix) const;
+  // The same for vectors: element_values holds element_matrix_size() entries per element
+  // (block entries per element node, in element node order); `vector` is resized to rows().
+  void scatter(const std::vector<double>& element_values, Vector& vector) const;
 
   // Position in matrix.valuePtr() of the entry (row of node a, component i; column of
   // node b, component j), for nodes a, b adjacent in the pattern.
@@ -65,6 +69,10 @@ class AssemblyPattern {
   // For element e and local pair (a, b): offset of node b's first column within the rows
   // of node a (the same for all components, since a node's rows share one pattern).
   std::vector<std::int32_t> element_offsets_;  // element_count x NodesPerElement^2
+  // Node -> (element, local index of the node in it), in element order: the gather lists.
+  std::vector<int> node_element_start_;
+  std::vector<std::int32_t> node_elements_;
+  std::vector<std::uint8_t> node_local_;
 };
 
 }  // namespace slidewave::solver::linalg

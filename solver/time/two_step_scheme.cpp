@@ -234,18 +234,13 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
 
   w.viscosity_from_this_step = true;
   ++w.viscosity_updates;
-  // Deterministic scatter (element order), then the nodal lumped-mass terms.
+  // Deterministic scatter (element order, sparse_pattern.hpp), then the nodal lumped-mass terms.
   w.momentum_pattern.scatter(w.element_K, w.K);
+  w.momentum_pattern.scatter(w.element_R, w.R);
   const int n_active = static_cast<int>(w.active_nodes.size());
-  w.R.setZero(n_active * Dim);
   std::fill(nodal_mass_.begin(), nodal_mass_.end(), 0.0);
-  for (int e = 0; e < ne; ++e) {
-    for (int a = 0; a < npe; ++a) {
-      const int row = w.local[e][a];
-      for (int i = 0; i < Dim; ++i) w.R[row * Dim + i] += w.element_R[static_cast<std::size_t>(e) * m + a * Dim + i];
-      nodal_mass_[static_cast<std::size_t>(mesh.elements.nodes[e][a])] += w.element_mass[e];
-    }
-  }
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < npe; ++a) nodal_mass_[static_cast<std::size_t>(mesh.elements.nodes[e][a])] += w.element_mass[e];
   double* values = w.K.valuePtr();
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < n_active; ++k) {
@@ -336,10 +331,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
   }
 
   w.pressure_pattern.scatter(w.element_H, w.H);
-  const int n_active = static_cast<int>(w.active_nodes.size());
-  w.F.setZero(n_active);
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < npe; ++a) w.F[w.local[e][a]] += w.element_F[static_cast<std::size_t>(e) * npe + a];
+  w.pressure_pattern.scatter(w.element_F, w.F);
 
   // Free-surface faces (few; serial, in face order).
   double* values = w.H.valuePtr();
@@ -485,10 +477,15 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     if (!w.momentum_analyzed) {
       w.momentum_solver->analyze(w.K);
       w.momentum_analyzed = true;
+      stats.momentum_analyze_seconds += seconds_since(start);
     }
     // Refactorize K every iteration, or only at the first one of the step (the residual
     // is always the current one, so the fixed point is the same; see the header).
-    if (iteration == 1 || settings_.refactorize_momentum_every_iteration) w.momentum_solver->factorize(w.K);
+    if (iteration == 1 || settings_.refactorize_momentum_every_iteration) {
+      const auto factorize_start = Clock::now();
+      w.momentum_solver->factorize(w.K);
+      stats.momentum_factorize_seconds += seconds_since(factorize_start);
+    }
     w.dv.setZero();
     const auto momentum = w.momentum_solver->solve(w.R, w.dv);
     stats.momentum_solver_iterations += momentum.iterations;
@@ -520,8 +517,11 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     if (!w.pressure_analyzed) {
       w.pressure_solver->analyze(w.H);
       w.pressure_analyzed = true;
+      stats.pressure_analyze_seconds += seconds_since(start);
     }
+    const auto factorize_start = Clock::now();
     w.pressure_solver->factorize(w.H);
+    stats.pressure_factorize_seconds += seconds_since(factorize_start);
     linalg::Vector p_new = w.p;
     const auto pressure = w.pressure_solver->solve(w.F, p_new);
     stats.pressure_solver_iterations += pressure.iterations;

@@ -85,8 +85,15 @@ struct StepStatistics {
   int momentum_solver_iterations = 0;  // summed over the nonlinear iterations
   int pressure_solver_iterations = 0;
   double assembly_seconds = 0.0;
+  // Whole linear-solver time of each system (analyze + factorize + solve), and the parts
+  // of it spent in the symbolic analysis (once per mesh) and the numeric factorization
+  // or preconditioner setup (bench/solver splits the step with them).
   double momentum_solve_seconds = 0.0;
   double pressure_solve_seconds = 0.0;
+  double momentum_analyze_seconds = 0.0;
+  double pressure_analyze_seconds = 0.0;
+  double momentum_factorize_seconds = 0.0;
+  double pressure_factorize_seconds = 0.0;
 };
 
 template <int Dim>

@@ -1,11 +1,13 @@
 // Assembly pattern and linear solvers: all backends solve the same SPD system, and the
-// assembly is bitwise independent of the thread count.
+// assembly is bitwise independent of the thread count; the direct solver's reused factor.
 #include "solver/linalg/linear_solver.hpp"
 #include "solver/linalg/sparse_pattern.hpp"
+#include "solver/linalg/thread_limit.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <random>
 
 namespace slidewave::solver::linalg {
@@ -47,7 +49,7 @@ std::vector<double> element_values(const AssemblyPattern<3>& pattern, unsigned s
   return values;
 }
 
-TEST(AssemblyPattern, ScatterIsSymmetricAndIndependentOfThreads) {
+TEST(AssemblyPattern, ScatterIsSymmetricAndIndependentOfThreadsAndInElementOrder) {
   const auto problem = grid(12);
   AssemblyPattern<3> pattern;
   omp_set_num_threads(1);
@@ -61,6 +63,30 @@ TEST(AssemblyPattern, ScatterIsSymmetricAndIndependentOfThreads) {
   pattern2.scatter(element_values(pattern2, 1), A2);
   ASSERT_EQ(A1.nonZeros(), A2.nonZeros());
   for (int k = 0; k < A1.nonZeros(); ++k) ASSERT_EQ(A1.valuePtr()[k], A2.valuePtr()[k]);
+  // Bitwise the sums of a serial scatter in element order (the order the gather keeps).
+  SparseMatrix serial = pattern.make_matrix();
+  const auto values = element_values(pattern, 1);
+  const int m = pattern.element_matrix_size(), block = pattern.block();
+  for (std::size_t e = 0; e < problem.elements.size(); ++e)
+    for (int r = 0; r < m; ++r)
+      for (int c = r; c < m; ++c) {
+        const double value = values[e * static_cast<std::size_t>(pattern.element_upper_size()) + upper_index(m, r, c)];
+        const int row = problem.elements[e][r / block] * block + r % block;
+        const int col = problem.elements[e][c / block] * block + c % block;
+        serial.coeffRef(row, col) += value;
+        if (r != c) serial.coeffRef(col, row) += value;
+      }
+  for (int k = 0; k < A1.nonZeros(); ++k) ASSERT_EQ(A2.valuePtr()[k], serial.valuePtr()[k]);
+  // Vectors: the same order.
+  std::vector<double> element_vector(problem.elements.size() * static_cast<std::size_t>(m));
+  for (std::size_t k = 0; k < element_vector.size(); ++k) element_vector[k] = std::sin(0.37 * static_cast<double>(k));
+  Vector gathered;
+  pattern2.scatter(element_vector, gathered);
+  Vector summed = Vector::Zero(pattern.rows());
+  for (std::size_t e = 0; e < problem.elements.size(); ++e)
+    for (int r = 0; r < m; ++r)
+      summed[problem.elements[e][r / block] * block + r % block] += element_vector[e * static_cast<std::size_t>(m) + static_cast<std::size_t>(r)];
+  for (int k = 0; k < pattern.rows(); ++k) ASSERT_EQ(gathered[k], summed[k]);
   const SparseMatrix transpose = A1.transpose();
   EXPECT_NEAR((A1 - transpose).norm(), 0.0, 1e-14);
   // Row sums of the Laplacian part vanish; what is left is the 0.1 diagonal per element.
@@ -97,6 +123,88 @@ TEST(LinearSolvers, AllBackendsAgree) {
     A *= 0.5;
   }
   EXPECT_THROW(solver_kind_from_name("lu"), std::invalid_argument);
+}
+
+// The direct solver keeping its factor across matrices of one pattern (reuse_factorization):
+// every solve must still reach the tolerance, whether CG on the old factor serves (a
+// nearby matrix), is exact at once (a multiple of the factored matrix), or gives up and
+// refactorizes (a matrix far from the factor).
+TEST(LinearSolvers, CholmodReusedFactorSolvesNewMatrices) {
+  const auto problem = grid(20);
+  AssemblyPattern<3> pattern;
+  pattern.build(problem.n_nodes, 1, problem.elements);
+  auto A = pattern.make_matrix();
+  pattern.scatter(element_values(pattern, 5), A);
+  const Vector b = Vector::LinSpaced(A.rows(), -1.0, 2.0);
+  SolverSettings settings;
+  settings.kind = SolverKind::cholmod;
+  settings.tolerance = 1e-10;
+  settings.reuse_factorization = true;
+  auto solver = make_linear_solver(settings);
+  solver->analyze(A);
+  solver->factorize(A);
+  Vector x = Vector::Zero(A.rows());
+  ASSERT_TRUE(solver->solve(b, x).success);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-12);  // fresh factor: direct
+
+  auto check = [&](const SparseMatrix& M, const char* what) {
+    solver->factorize(M);
+    Vector y = Vector::Zero(M.rows());
+    const auto stats = solver->solve(b, y);
+    EXPECT_TRUE(stats.success) << what;
+    EXPECT_LT((M * y - b).norm() / b.norm(), 1e-10) << what;
+    return stats.iterations;
+  };
+  SparseMatrix doubled = 2.0 * A;
+  EXPECT_EQ(check(doubled, "2 A"), 1);  // the factor of A preconditions 2 A exactly
+  // A nearby matrix (each element's values changed by up to 5%): a few CG iterations.
+  SparseMatrix nearby = pattern.make_matrix();
+  auto values = element_values(pattern, 5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> change(0.95, 1.05);
+  const int packed = pattern.element_upper_size();
+  for (std::size_t e = 0; e < values.size() / static_cast<std::size_t>(packed); ++e) {
+    const double factor = change(rng);
+    for (int k = 0; k < packed; ++k) values[e * static_cast<std::size_t>(packed) + static_cast<std::size_t>(k)] *= factor;
+  }
+  pattern.scatter(values, nearby);
+  const int nearby_iterations = check(nearby, "nearby");
+  EXPECT_GT(nearby_iterations, 1);
+  EXPECT_LE(nearby_iterations, 10);
+  // Far from the factor of A (the diagonal scaled by 1 to 1000 across the grid): CG on it
+  // does not reach 1e-10 in its iteration limit; the solve refactorizes.
+  SparseMatrix far = A;
+  for (int r = 0; r < far.rows(); ++r) far.coeffRef(r, r) *= std::pow(1000.0, static_cast<double>(r) / far.rows());
+  solver->analyze(A);
+  solver->factorize(A);
+  EXPECT_GT(check(far, "far"), 10);  // CG's 10 iterations on the old factor, then the direct solve
+  Vector direct = Vector::Zero(A.rows());
+  auto fresh = make_linear_solver(SolverSettings{SolverKind::cholmod});
+  fresh->analyze(far);
+  fresh->factorize(far);
+  fresh->solve(b, direct);
+  Vector reused = Vector::Zero(A.rows());
+  solver->factorize(far);  // the backend now factorizes every time on this pattern
+  EXPECT_EQ(solver->solve(b, reused).iterations, 1);
+  EXPECT_LT((reused - direct).norm() / direct.norm(), 1e-12);
+}
+
+// with_caller_thread_limit keeps a region that asks for more threads (as CHOLMOD's do)
+// within the caller's count.
+TEST(ThreadLimit, RegionsInsideGetAtMostTheCallersThreads) {
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    int team = 0;
+    with_caller_thread_limit([&] {
+#pragma omp parallel num_threads(4)
+      {
+#pragma omp single
+        team = omp_get_num_threads();
+      }
+    });
+    EXPECT_GE(team, 1);
+    EXPECT_LE(team, threads);
+  }
 }
 
 }  // namespace

@@ -10,15 +10,20 @@
 //   BENCH_FACTORIZE_ONCE=1         K factorized once per step (SchemeSettings::refactorize_momentum_every_iteration)
 //   BENCH_REUSE_FACTORIZATION=1    cholmod keeps its factor as a CG preconditioner (SolverSettings::reuse_factorization)
 //   BENCH_REUSE_PRECONDITIONER=1   iterative solvers keep their preconditioner
+//   BENCH_ITERATIONS=n             exactly n nonlinear iterations per step, accepted (large meshes)
 //   BENCH_MOMENTUM_TOLERANCE=x     relative residual of K's iterative solves (default 1e-8, like H's)
 // Set OMP_WAIT_POLICY=PASSIVE as the slidewave executable does (cli/main.cpp).
 // Prints one line per step (wall and process CPU seconds, the split, iterations) and the
-// means of steps 2..STEPS: seconds per step and per 1000 nodes, nodes per second.
+// means of steps 2..STEPS: seconds per step and per 1000 nodes, nodes per second. The main
+// thread's CPU seconds (OpenMP waits passive) are what a step would take on idle cores less
+// the waits for the other threads: 1-thread CPU over it estimates the 2-thread speedup on a
+// machine too loaded to time it.
 // Compare configurations as ratios measured in one session (the machine is shared); on a
 // loaded machine the CPU seconds of a 1-thread run are the steadier figure.
 #include "column_meshes.hpp"
 #include "solver/remesh/remesh.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,14 +35,20 @@ using namespace slidewave::solver;
 
 namespace {
 
+double cpu_seconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1.0e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Seconds of one step (or a sum of steps) by part; `other` (wall minus the parts) is the
 // attempts the time loop cut back and threw away, plus bookkeeping.
 struct Totals {
-  double wall = 0, cpu = 0, remesh = 0, assembly = 0;
+  double wall = 0, cpu = 0, main_cpu = 0, remesh = 0, assembly = 0;
   double k_analyze = 0, k_factorize = 0, k_total = 0, h_analyze = 0, h_factorize = 0, h_total = 0;
   long iterations = 0, k_iterations = 0, h_iterations = 0, cutbacks = 0;
   void add(const Totals& o) {
-    wall += o.wall, cpu += o.cpu, remesh += o.remesh, assembly += o.assembly;
+    wall += o.wall, cpu += o.cpu, main_cpu += o.main_cpu, remesh += o.remesh, assembly += o.assembly;
     k_analyze += o.k_analyze, k_factorize += o.k_factorize, k_total += o.k_total;
     h_analyze += o.h_analyze, h_factorize += o.h_factorize, h_total += o.h_total;
     iterations += o.iterations, k_iterations += o.k_iterations, h_iterations += o.h_iterations;
@@ -61,10 +72,10 @@ Totals totals_of(const StepReport& report) {
 void print(const Totals& t, int n) {
   const double other = t.wall - t.remesh - t.assembly - t.k_total - t.h_total;
   const double iterations = static_cast<double>(std::max(t.iterations, 1L));
-  std::printf("%.3f s wall, %.3f s CPU: remesh %.3f, assembly %.3f, K %.3f (analyze %.3f factorize %.3f solve %.3f), "
+  std::printf("%.3f s wall, %.3f s CPU (main thread %.3f): remesh %.3f, assembly %.3f, K %.3f (analyze %.3f factorize %.3f solve %.3f), "
               "H %.3f (analyze %.3f factorize %.3f solve %.3f), other %.3f; %.1f nonlinear iterations, "
               "%.1f / %.1f solver iterations per nonlinear iteration, %.1f cut-backs\n",
-              t.wall / n, t.cpu / n, t.remesh / n, t.assembly / n, t.k_total / n, t.k_analyze / n, t.k_factorize / n,
+              t.wall / n, t.cpu / n, t.main_cpu / n, t.remesh / n, t.assembly / n, t.k_total / n, t.k_analyze / n, t.k_factorize / n,
               (t.k_total - t.k_analyze - t.k_factorize) / n, t.h_total / n, t.h_analyze / n, t.h_factorize / n,
               (t.h_total - t.h_analyze - t.h_factorize) / n, other / n, static_cast<double>(t.iterations) / n,
               static_cast<double>(t.k_iterations) / iterations, static_cast<double>(t.h_iterations) / iterations,
@@ -101,6 +112,14 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   scheme.momentum_solver.reuse_factorization = scheme.pressure_solver.reuse_factorization =
       std::getenv("BENCH_REUSE_FACTORIZATION") != nullptr;
   scheme.refactorize_momentum_every_iteration = std::getenv("BENCH_FACTORIZE_ONCE") == nullptr;
+  // A fixed number of nonlinear iterations per step, each step accepted as it ends: the cost
+  // of one iteration on meshes too large to run whole steps on (the 3D factorization grows
+  // like the square of the nodes).
+  if (const char* iterations = std::getenv("BENCH_ITERATIONS")) {
+    scheme.max_iterations = std::max(std::atoi(iterations), 1);
+    scheme.velocity_tolerance = scheme.pressure_tolerance = 1.0e-30;  // never converged early,
+    scheme.acceptance_factor = 1.0e300;                                 // always accepted
+  }
   TimeSettings time;
   time.dt = 1.0e-3;
   time.end_time = 1.0;
@@ -112,11 +131,12 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   std::size_t nodes = 0;
   for (int s = 0; s < steps; ++s) {
     const auto start = std::chrono::steady_clock::now();
-    const std::clock_t cpu_start = std::clock();
+    const double cpu_start = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID), main_start = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
     const auto report = simulation.step();
     Totals one = totals_of(report);
     one.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    one.cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    one.cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu_start;
+    one.main_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main_start;
     std::printf("step %d: %zu nodes %zu elements, cut-backs %d, ", s + 1, report.node_count, report.element_count,
                 report.cutbacks);
     print(one, 1);
@@ -130,8 +150,9 @@ int run(long target_nodes, int threads, int steps, const std::string& momentum, 
   std::printf("SUMMARY dim %d nodes %zu threads %d solvers %s/%s%s, steps 2-%d, per step: ", Dim, nodes, threads,
               momentum.c_str(), pressure.c_str(), reused ? " (reused)" : "", steps);
   print(sum, n);
-  std::printf("SUMMARY %.4f s per step per 1000 nodes (wall), %.4f (CPU), %.0f nodes/s\n",
-              sum.wall / n / (static_cast<double>(nodes) / 1000.0), sum.cpu / n / (static_cast<double>(nodes) / 1000.0),
+  const double thousands = static_cast<double>(nodes) / 1000.0;
+  std::printf("SUMMARY %.4f s per step per 1000 nodes (wall), %.4f (CPU), %.4f (main thread CPU), %.0f nodes/s\n",
+              sum.wall / n / thousands, sum.cpu / n / thousands, sum.main_cpu / n / thousands,
               static_cast<double>(nodes) * n / sum.wall);
   return 0;
 }

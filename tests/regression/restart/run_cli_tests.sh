@@ -88,6 +88,12 @@ run_and_stop() {
     echo "  SIG$signal after step $step: the run had ended already"
     return 1
   fi
+  # A signal that lands after the run's last step and writes finds no handler left: the
+  # default action ends an already complete run. That is the run having ended, not a lost stop.
+  if [ "$signal" != KILL ] && grep -q "run: done at t = " stderr.txt; then
+    echo "  SIG$signal after step $step: the run had finished its work already"
+    return 1
+  fi
   local expected=$((128 + $(kill -l "$signal")))
   [ "$rc" -eq "$expected" ] || { tail -5 stderr.txt; fail "a run stopped by SIG$signal exits $expected, got $rc"; }
   if [ "$signal" = KILL ]; then  # no chance to write anything
@@ -146,13 +152,16 @@ print(next(row for row, t in enumerate(times) if t >= 0.1 - 1e-9))')
   if run_and_stop KILL "$kill_step"; then
     # Killed in the middle of a write, it would leave that write's temporary: one is planted
     # so that the restart's clean-up is tested whenever the kill lands.
+    # Under load the run goes on for a few steps between the log line and the kill, and may
+    # write a later periodic checkpoint: the restart may start from any step it reached.
+    reached=$(grep -o "run: step [0-9]* t = " stderr.txt | tail -n 1 | grep -o "[0-9]*")
     : > run/.monitors.tmp-k1ll3d.h5
     : > run/snapshots/.step_000100.tmp-k1ll3d.h5
     "$slidewave" -v run --restart case.toml 2> stderr.txt || { cat stderr.txt; fail "restart after SIGKILL"; }
     grep -q "removed [0-9]* temporary files a killed run left" stderr.txt ||
       { cat stderr.txt; fail "the restart after SIGKILL removes the temporaries it left"; }
     from=$(grep -o "from t = [^ ]* s (step [0-9]*" stderr.txt | grep -o "[0-9]*$")
-    [ -n "$from" ] && [ "$from" -ge "$first_checkpoint" ] && [ "$from" -le "$kill_step" ] ||
+    [ -n "$from" ] && [ "$from" -ge "$first_checkpoint" ] && [ "$from" -le "$reached" ] ||
       { cat stderr.txt; fail "the restart after SIGKILL starts from a periodic checkpoint (step $first_checkpoint or later)"; }
     "$slidewave" -q post case.toml || fail "post of the run restarted after SIGKILL"
     same_runs reference run

@@ -447,6 +447,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   // volume counted (escaped_volume.* columns), rather than flying on until they break a step.
   solver::EscapeDomain<Dim> escape;
   escape.enabled = true;
+  escape.plan_margin = !config.terrain;  // terrain: the AOI's edge is the end of the world
   simulation.set_escape_domain(escape);
   if (restart) simulation.resume(restart->time);
 

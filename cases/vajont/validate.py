@@ -383,15 +383,20 @@ def main():
             entry["note"] = (entry["note"] + caveat).lstrip("; ")
 
     # Volume conservation (issue 7): every step from the monitors, against prep's mesh volume.
-    # Nodes that leave the domain (over the dam and down the valley past the AOI's edge) are
-    # removed by the run and their volume counted (escaped_volume.* columns): that water was
-    # overtopped, not lost, and is added back. Only as much as has crossed the dam by then
-    # (the integral of Q+ at B) is credited, so that water lost some other way (through the
-    # terrain and out of the box under it) still shows as a loss.
+    # Nodes that leave the domain (over the dam and down the valley past the AOI's edge, or out
+    # of the lake over its east edge) are removed by the run and their volume counted
+    # (escaped_volume.* columns): that water left, it was not lost, and is added back. Only as
+    # much as has crossed the dam (the integral of Q+ at B) or the east edge by then is
+    # credited, so that water lost some other way still shows as a loss.
     start_volume = {water: volumes.get(water_part, {}).get("mesh"), rock: volumes.get(rock_part, {}).get("mesh")}
-    over_dam = (np.concatenate([[0.0], np.cumsum(0.5 * (np.clip(np.nan_to_num(qb[1:]), 0, None)
-                                                        + np.clip(np.nan_to_num(qb[:-1]), 0, None)) * np.diff(t))])
-                if qb is not None and len(t) else None)
+    def cumulative(q):
+        return np.concatenate([[0.0], np.cumsum(0.5 * (q[1:] + q[:-1]) * np.diff(t))])
+    over_dam = cumulative(np.clip(np.nan_to_num(qb), 0, None)) if qb is not None and len(t) else None
+    # And what the wave carried east out of the domain where the AOI cuts the lake (the net
+    # eastward flow through section east_edge: water that sloshes out and back counts nothing).
+    qe = monitors.get("section.east_edge.water_discharge")
+    if over_dam is not None and qe is not None:
+        over_dam = over_dam + np.maximum(0.0, -cumulative(np.nan_to_num(qe)))
     held = {}
     for material in (water, rock):
         column = f"volume.{material}"
@@ -406,7 +411,7 @@ def main():
         if column in monitors:
             series, escaped, credited = held[material]
             drift = volume_drift(series, start_volume[material])
-            source = (f"monitor column {column} + escaped volume that crossed the dam, every step, against "
+            source = (f"monitor column {column} + escaped volume that crossed the dam or the east edge, every step, against "
                       f"prep's mesh volume; escaped by the end {escaped:.3g} m3, credited {credited:.3g} m3")
         else:
             drift = volume_drift([s["volume_" + ("rock" if material == rock else "water")] for s in snaps])
@@ -419,7 +424,7 @@ def main():
     both = [f"volume.{water}", f"volume.{rock}"]
     if all(c in monitors for c in both) and all(start_volume.values()):
         drift = volume_drift(held[water][0] + held[rock][0], sum(start_volume.values()))
-        source = "monitor columns + escaped volume that crossed the dam, every step, against prep's mesh volumes"
+        source = "monitor columns + escaped volume that crossed the dam or the east edge, every step, against prep's mesh volumes"
     else:
         drift = volume_drift([s["volume_rock"] + s["volume_water"] for s in snaps])
         source = "snapshots"

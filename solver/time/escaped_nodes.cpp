@@ -32,8 +32,9 @@ void resolve_escape_domain(const ParticleMesh<Dim>& mesh, EscapeDomain<Dim>& dom
   }
   const double margin = domain.margin > 0.0 ? domain.margin : 3.0 * h_max;
   for (int d = 0; d < Dim; ++d) {
-    domain.lower[d] = lower[d] - margin;
-    domain.upper[d] = upper[d] + margin;
+    const double side = domain.plan_margin || d == Dim - 1 ? margin : 0.0;
+    domain.lower[d] = lower[d] - side;
+    domain.upper[d] = upper[d] + side;
   }
 }
 

@@ -51,6 +51,11 @@ struct EscapeDomain {
   Vec<Dim> lower{}, upper{};
   // Added to the box on every side (m); <= 0: three times the largest rigid-node h.
   double margin = 0.0;
+  // No margin in plan (all axes but the last, "up"): on a terrain the rigid nodes' plan box is
+  // the AOI, and water that runs past its edge (over the dam and off the valley, over the
+  // wall where the AOI cuts a lake) has left the modelled world; with the margin it fell for
+  // hundreds of metres beside the terrain first (140 m/s on the Vajont demo, dt cut to 0.17 s).
+  bool plan_margin = true;
   // Optional: true when a point is under the terrain (by more than the caller's tolerance).
   std::function<bool(const Vec<Dim>&)> below_ground;
 

@@ -244,9 +244,15 @@ def case_builds(repo, name, folder, builds, slidewave):
     """(commits the case's runs were made with, whether a run predates the current build)."""
     commits, older = set(), False
     current = os.stat(slidewave).st_mtime_ns if slidewave and os.path.isfile(slidewave) else None
+    results = os.path.join(repo.cases, name, "out", "validation.json")
+    made = os.stat(results).st_mtime_ns if os.path.isfile(results) else None
     for run in run_folders(repo, name, folder):
         log = os.path.join(run, "logs", "prep.time")
         if not os.path.isfile(log):
+            continue
+        if made is not None and os.stat(log).st_mtime_ns > made:
+            # Prepared again after these results were written (a make under way or failed since).
+            commits.add("unknown: prepared again since")
             continue
         commits.add(build_of_run(builds, log) or "unknown")
         exe = timed_executable(log)
@@ -467,6 +473,27 @@ def summary_row(name, outcome):
                   f"{' (partial run)' if partial_note(document) else ''} | {wall_text} | {memory_text} | {builds} |")
 
 
+def make_outcome(repo, name, args, builds, aggregated=False):
+    """One case's outcome: made now (its plan allowing), or read from what its last make left."""
+    outcome = {"status": 0, "log": os.path.join(repo.logs, name + ".log"), "tail": []}
+    folder, reason, outcome["others_not_run"] = validate_plan(repo, name, args)
+    outcome["resolution"] = folder
+    if aggregated:
+        aggregate(repo, name, outcome)
+        if "not_run" in outcome and reason and not args.force:
+            outcome["not_run"] = reason
+    elif reason and not args.force:
+        outcome["not_run"] = reason
+        print(f"validate: {name}: not run ({folder}): {reason}", flush=True)
+        save_outcome(repo, name, dict(outcome, started=time.time()))
+    else:
+        run_and_measure(repo, name, args, outcome, folder)
+        save_outcome(repo, name, outcome)
+    if outcome.get("document") is not None:
+        outcome["built_from"], outcome["older_build"] = case_builds(repo, name, folder, builds, args.slidewave)
+    return outcome
+
+
 def header(repo, args, commit, build):
     if args.slidewave and os.path.isfile(args.slidewave):
         executable = (f"`{repo.rel(args.slidewave)}` ({executable_version(args.slidewave) or 'no --version'}), "
@@ -516,26 +543,12 @@ def main():
     builds = record_build(repo, None if args.no_run else args.slidewave, source_commit(repo, NOT_EXECUTABLE_SOURCE))
     has_executable = bool(args.slidewave) and os.path.isfile(args.slidewave)
     build = builds.get(build_key(args.slidewave)) if has_executable else None
-    outcomes = {}
-    for name in names:
-        outcome = {"status": 0, "log": os.path.join(repo.logs, name + ".log"), "tail": []}
-        folder, reason, outcome["others_not_run"] = validate_plan(repo, name, args)
-        outcome["resolution"] = folder
-        selected = not args.no_run and (not args.case or name in args.case)
-        if selected and reason and not args.force:
-            outcome["not_run"] = reason
-            print(f"validate: {name}: not run ({folder}): {reason}", flush=True)
-            save_outcome(repo, name, dict(outcome, started=time.time()))
-        elif selected:
-            run_and_measure(repo, name, args, outcome, folder)
-            save_outcome(repo, name, outcome)
-        else:
-            aggregate(repo, name, outcome)
-            if "not_run" in outcome and reason and not args.force:
-                outcome["not_run"] = reason
-        if outcome.get("document") is not None:
-            outcome["built_from"], outcome["older_build"] = case_builds(repo, name, folder, builds, args.slidewave)
-        outcomes[name] = outcome
+    selected = [n for n in names if not args.no_run and (not args.case or n in args.case)]
+    # The cases made first, then the others read: a case made by hand meanwhile is current.
+    outcomes = {name: make_outcome(repo, name, args, builds) for name in selected}
+    outcomes.update({name: make_outcome(repo, name, args, builds, aggregated=True)
+                     for name in names if name not in selected})
+    outcomes = {name: outcomes[name] for name in names}
 
     lines = header(repo, args, commit, build)
     lines += ["| case | resolution | quantities passing | run wall time | run peak memory | built from |",

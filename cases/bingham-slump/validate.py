@@ -13,7 +13,7 @@
   shape is least accurate at the wall, where the flow was deepest);
 - the mud's volume within 2%.
 RES=ci: 8 elements across the column (h = 1.25 cm, 3 elements through the final 3.9 cm
-deposit) and 2 s: runout within 15%, the front position is quantized by the element size.
+deposit), the same 10 s: runout within 15%, the front position is quantized by the element size.
 """
 import os
 import sys

@@ -12,11 +12,11 @@ endif()
 # they still fail, so a fix shows up): the volume of each material within 2%. Since the
 # remesher conserves each material's volume, hands element materials on and balances the
 # material interfaces (solver/remesh), the submerged sand keeps its volume (rzadkiewicz-2d ci:
-# 0.07%, was 64%); what is left drifts in the scheme's steps. The flowing incline layer
-# drifts 1.5-3% (in the scheme's steps). The slump, which gained 37%
-# of volume with the earlier remesher and then reached the lubrication runout, now stops
-# short of it (0.30 m against 0.381 +- 10% at RES=ci, with 7-10% of volume drift left), and
-# with the converging scheme it is still moving at the end of the CI run (0.009 m/s).
+# 0.07%, was 64%); what is left drifts in the scheme's steps (over-stabilized by the capped
+# viscosity in tau for viscous flows: cases/bingham-slump/README.md). The slump and the incline
+# set solver.volume_reference = "initial", so their remeshes give that drift back, and every
+# quantity of theirs is asserted: the slump (mu 1 Pa s, 10 s) stops within 15% of the
+# lubrication runout (0.365 m against 0.381), the incline keeps its volume.
 set(volume_drift "volume drift over the run")
 
 function(lab_case name timeout)
@@ -27,8 +27,8 @@ function(lab_case name timeout)
   set_tests_properties(validation.materials.${name} PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
-lab_case(bingham-incline 300 --known-failing "flowing: mud ${volume_drift}")
-lab_case(bingham-slump 300 --known-failing "${volume_drift}" "final runout" "front speed over the last 20%")
+lab_case(bingham-incline 300)
+lab_case(bingham-slump 300)
 lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}")
 lab_case(rzadkiewicz-2d 600)
 # 3D at h = 10 cm to t = 0.85 s (dt 4 ms; 42 s of CPU): the profiles at 0.4 s and 0.8 s and the

@@ -68,7 +68,10 @@ struct SchemeSettings {
   // false: K is factorized once per step and reused by the later iterations (a modified
   // Newton step: same fixed point, the residual is always current). The numeric
   // factorization of K dominates a 3D step (bench/solver), so this trades iterations for
-  // factorizations; measured there, not yet the default.
+  // factorizations. Measured on the 3.5k-node 3D column, 1 thread, one run after the other:
+  // 0.72 s of CPU per step against 1.99 (9.3 iterations against 10); but steps accepted
+  // loosely after max_iterations are then further from converged: as the default it failed
+  // rzadkiewicz-3d (sand at 17 m/s), fritz-2d and restart.cli.escape's volume balance.
   bool refactorize_momentum_every_iteration = true;
   linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};

@@ -315,11 +315,13 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   // Initial state: the msh point cloud, or the checkpoint (refused with exit 3 when damaged).
   std::optional<solver::checkpoint::Checkpoint<Dim>> restart;
   solver::ParticleMesh<Dim> mesh;
+  const auto msh = formats::read_msh(msh_path);
   if (run_options.restart) {
     restart = solver::checkpoint::read_checkpoint<Dim>(checkpoint_path);
     mesh = std::move(restart->mesh);
+    // The walls do not move: the checkpoint keeps nodes only, the faces come from the msh.
+    mesh.walls = solver::particle_mesh_from_msh<Dim>(msh, parts, material_names).walls;
   } else {
-    const auto msh = formats::read_msh(msh_path);
     mesh = solver::particle_mesh_from_msh<Dim>(msh, parts, material_names);
   }
   const double start_time = restart ? restart->time.time : 0.0;

@@ -133,6 +133,7 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
   if (fluid_count > 0) fluid_centroid = scale(fluid_centroid, 1.0 / static_cast<double>(fluid_count));
 
   std::vector<Vec<Dim>> normal(n_all, Vec<Dim>{});
+  WallFaces<Dim> walls;  // every rigid facet, for the wall contact (particle_mesh.hpp)
   for (std::size_t f = 0; f < facets.size(); ++f) {
     BoundaryGroup facet_group = BoundaryGroup::none;
     for (const auto& name : msh.group_names(Dim - 1, facets.entity_tag[f])) {
@@ -148,6 +149,7 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
       p[static_cast<std::size_t>(k)] = point_of<Dim>(msh.nodes[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])]);
       center = add(center, scale(p[static_cast<std::size_t>(k)], 1.0 / Dim));
     }
+    walls.corners.push_back(p);
     Vec<Dim> nf = facet_normal<Dim>(p);
     const auto it = opposite_node.find(sorted(ids));
     const Vec<Dim> inside = it != opposite_node.end() ? point_of<Dim>(msh.nodes[static_cast<std::size_t>(it->second)]) : fluid_centroid;
@@ -162,6 +164,7 @@ ParticleMesh<Dim> particle_mesh_from_msh(const formats::MshFile& msh, const std:
   // Compact: keep the nodes that are fluid or rigid, in file order (deterministic).
   ParticleMesh<Dim> mesh;
   mesh.material_names = std::move(material_names);
+  mesh.walls = std::move(walls);
   Nodes<Dim>& nodes = mesh.nodes;
   std::vector<std::int32_t> new_index(n_all, none);
   for (std::size_t n = 0; n < n_all; ++n) {

@@ -9,7 +9,9 @@
 //   - nodes of the boundary groups `terrain`, `basal`, `dam`, `wall` become rigid no-slip,
 //     nodes of `slip` rigid free-slip, with their BoundaryGroup and an outward unit normal;
 //     a node that is both in a volume and on a wall is rigid (the wall wins);
-//   - h, the local mesh size, is the mean length of the edges that touch the node.
+//   - h, the local mesh size, is the mean length of the edges that touch the node;
+//   - every facet of a rigid group is kept, by its corners, in ParticleMesh::walls: the wall
+//     geometry the wall contact (solver/mesh/wall_contact.hpp) keeps fluid nodes out of.
 // Nodes that are in none of these groups are not part of the simulation and are dropped.
 #pragma once
 

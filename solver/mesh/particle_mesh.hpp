@@ -98,12 +98,24 @@ struct BoundaryFaces {
   std::size_t size() const { return nodes.size(); }
 };
 
+// The rigid boundary as faces (edges in 2D, triangles in 3D) of the input mesh, by the
+// positions of their corners: walls do not move, so the faces need no renumbering when the
+// remesher removes or inserts nodes. The rigid nodes alone do not say where the wall is
+// between them; the wall contact (solver/mesh/wall_contact.hpp) needs the faces to keep
+// fluid nodes on their side. Empty: no wall contact (meshes built without an input mesh).
+template <int Dim>
+struct WallFaces {
+  std::vector<std::array<Vec<Dim>, Dim>> corners;
+  std::size_t size() const { return corners.size(); }
+};
+
 template <int Dim>
 struct ParticleMesh {
   Nodes<Dim> nodes;
   Elements<Dim> elements;
   BoundaryFaces<Dim> boundary;
   std::vector<std::string> material_names;  // index = Nodes::material
+  WallFaces<Dim> walls;
 };
 
 }  // namespace slidewave::solver

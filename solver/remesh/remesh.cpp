@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "solver/mesh/geometry.hpp"
+#include "solver/mesh/wall_contact.hpp"
 
 namespace slidewave::solver {
 

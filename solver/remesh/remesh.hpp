@@ -79,8 +79,9 @@
 // volume, and the scheme's steps alone change it. Not on the first remesh of a mesh the
 // remesher did not build (prep's part elements, which only hand on their materials): the
 // first Delaunay domain, wedges included, is the PFEM domain. The offset is bounded by
-// max_surface_offset h per remesh (what is left stays), and a node whose move would turn a
-// flat sliver over is pinned. Kratos' PFEM offsets the free surface the same way against
+// max_surface_offset h per remesh (what is left stays), a node whose move would turn a
+// flat sliver over is pinned, and one the move would take through a wall stops at it
+// (solver/mesh/wall_contact.hpp). Kratos' PFEM offsets the free surface the same way against
 // the initial volume; here the reference is the previous mesh, so that the scheme's own
 // volume error stays visible.
 //
@@ -164,6 +165,7 @@ struct RemeshStats {
   // there is none), of the rebuilt mesh, and after the volume correction.
   double volume_before = 0.0, volume_rebuilt = 0.0, volume_after = 0.0;
   std::size_t surface_nodes_moved = 0;  // by the volume correction
+  std::size_t wall_contacts = 0;        // of those, stopped at a wall (solver/mesh/wall_contact.hpp)
   double max_surface_offset = 0.0;      // largest correction displacement / h of its node
   std::size_t interface_nodes_moved = 0;  // by the balance of the material interfaces
   double max_interface_offset = 0.0;      // largest balance displacement / h of its node

@@ -34,7 +34,11 @@ void ensure_node_fields(Nodes<Dim>& nodes) {
 template <int Dim>
 PfemSimulation<Dim>::PfemSimulation(ParticleMesh<Dim> mesh, MaterialTable materials, SchemeSettings<Dim> scheme,
                                     TimeSettings time, Remesher remesher)
-    : mesh_(std::move(mesh)), scheme_(std::move(materials), scheme), settings_(time), remesher_(std::move(remesher)) {
+    : mesh_(std::move(mesh)),
+      scheme_(std::move(materials), scheme),
+      settings_(time),
+      remesher_(std::move(remesher)),
+      wall_contact_(mesh_.walls) {
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
   dt_ = settings_.dt;
   escaped_volume_.assign(std::max<std::size_t>(scheme_.materials().materials.size(), 1), 0.0);
@@ -267,6 +271,7 @@ StepReport PfemSimulation<Dim>::step() {
     const bool values_finite = stats.finite && all_nodes_finite(mesh_.nodes);
     if (values_finite && stats.converged && !stats.inverted_element) {
       report.scheme = stats;
+      report.wall_contacts = wall_contact_.keep_on_fluid_side(mesh_.nodes.x_old, mesh_.nodes);
       break;
     }
     if (dt * 0.5 < settings_.dt_min || report.cutbacks >= settings_.max_cutbacks) {

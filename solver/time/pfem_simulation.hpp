@@ -10,7 +10,8 @@
 // after its remesh), for the caller to checkpoint.
 //
 // A step is accepted only if every node value it produced is finite: one NaN in a
-// position would otherwise reach the Delaunay triangulation of the next step.
+// position would otherwise reach the Delaunay triangulation of the next step. An accepted
+// step's fluid nodes are then kept on their side of the walls (wall_contact.hpp).
 //
 // Restart (solver/checkpoint): the state of a run between two steps is the mesh plus
 // TimeState; a simulation built from a checkpointed mesh and resumed with its TimeState
@@ -22,6 +23,7 @@
 #include "solver/mesh/particle_mesh.hpp"
 #include "solver/time/escaped_nodes.hpp"
 #include "solver/time/two_step_scheme.hpp"
+#include "solver/mesh/wall_contact.hpp"
 
 #include <functional>
 #include <stdexcept>
@@ -52,6 +54,7 @@ struct StepReport {
   double kinetic_energy = 0.0;              // J (J/m in 2D)
   double potential_energy = 0.0;            // J, relative to the origin of the frame
   double max_speed = 0.0;                   // m/s over fluid nodes
+  std::size_t wall_contacts = 0;            // fluid nodes stopped at a wall this step (wall_contact.hpp)
   // Nodes removed since t = 0 because they left the domain (escaped_nodes.hpp), and the
   // volume of the elements dropped with them, by element material (cumulative).
   std::size_t escaped_nodes = 0;
@@ -132,6 +135,7 @@ class PfemSimulation {
   TwoStepScheme<Dim> scheme_;
   TimeSettings settings_;
   Remesher remesher_;
+  WallContact<Dim> wall_contact_;  // from the mesh's wall faces (none: no contact pass)
   double time_ = 0.0;
   long step_ = 0;
   double dt_ = 0.0;  // current step size (after cut-backs and recovery)

@@ -191,6 +191,17 @@ std::size_t WallContact<Dim>::keep_on_fluid_side(const std::vector<Vec<Dim>>& fr
   return stopped;
 }
 
+template <int Dim>
+double WallContact<Dim>::admissible_length(const Vec<Dim>& from, const Vec<Dim>& direction, double length, double gap) const {
+  if (faces_.empty() || !(length > 0.0)) return std::max(length, 0.0);
+  const Hit hit = first_crossing(from, add(from, scale(direction, length)));
+  if (!(hit.t <= 1.0)) return length;
+  // The distance off the face's plane falls linearly along the path, to 0 at t.
+  const double lift = std::min(gap, hit.start_distance);
+  if (!(hit.start_distance > 0.0)) return 0.0;
+  return hit.t * length * (1.0 - lift / hit.start_distance);
+}
+
 template class WallContact<2>;
 template class WallContact<3>;
 

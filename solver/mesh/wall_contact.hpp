@@ -42,6 +42,13 @@ class WallContact {
   // (see above); returns how many were put back. `from` is indexed like the nodes.
   std::size_t keep_on_fluid_side(const std::vector<Vec<Dim>>& from, Nodes<Dim>& nodes) const;
 
+  // How far a point may move from `from` along the unit `direction`, up to `length`, and
+  // stay `gap` off every wall face: `length` when the path crosses none, else the distance
+  // along the path to where it is `gap` (at most its starting distance) off the first face
+  // it crosses. For a move that is a geometric correction, not a motion (the remesher's
+  // volume correction): it is bounded, nothing is put back.
+  double admissible_length(const Vec<Dim>& from, const Vec<Dim>& direction, double length, double gap) const;
+
   // Distance off the face, in units of the node's h, at which a stopped node is put.
   double clearance = 0.05;
 

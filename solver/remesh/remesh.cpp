@@ -1061,6 +1061,47 @@ std::vector<double> newton_step(const ParticleMesh<Dim>& mesh, const OffsetDirec
   return solve_dense(std::move(normal), std::move(rhs));
 }
 
+// The offsets at which the moved nodes would come within the wall contact's clearance of a
+// wall (solver/mesh/wall_contact.hpp), each way along their direction; infinite where no
+// wall is in reach.
+struct WallBounds {
+  std::vector<double> lowest, highest;
+  // Whether an offset is at (or, by rounding, past) node k's wall bound.
+  bool reached(std::size_t k, double offset) const {
+    if (lowest.empty()) return false;
+    const double tolerance = 1e-12 * (std::abs(lowest[k]) + std::abs(highest[k]) + std::abs(offset));
+    return offset >= highest[k] - tolerance || offset <= lowest[k] + tolerance;
+  }
+};
+
+// The correction moves surface nodes outward, which where a free surface faces a wall (the
+// underside of a thin tail or tongue lifting off the bed) is towards the wall, and inward,
+// which in a film thinner than the offset is through the wall under it: a node closer to a
+// wall than its offset would go through it (measured: the first nodes under the bed of
+// cases/sliding-block came this way). So each node's offsets are bounded, as for the
+// slivers above, by where its path comes within the contact's clearance of a wall.
+template <int Dim>
+WallBounds wall_bounds(const ParticleMesh<Dim>& mesh, const OffsetDirections<Dim>& moved, std::vector<double>& lowest,
+                       std::vector<double>& highest) {
+  WallBounds bounds;
+  if (mesh.walls.corners.empty()) return bounds;
+  const WallContact<Dim> contact(mesh.walls);
+  const std::size_t count = moved.groups.node.size();
+  bounds.lowest.assign(count, -INFINITY);
+  bounds.highest.assign(count, INFINITY);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto i = static_cast<std::size_t>(moved.groups.node[k]);
+    const auto& x = mesh.nodes.x[i];
+    const auto& d = moved.direction[k];
+    const double gap = contact.clearance * mesh.nodes.h[i];
+    const double up = contact.admissible_length(x, d, highest[k], gap);
+    const double down = -contact.admissible_length(x, scale(d, -1.0), -lowest[k], gap);
+    if (up < highest[k]) highest[k] = bounds.highest[k] = up;
+    if (down > lowest[k]) lowest[k] = bounds.lowest[k] = down;
+  }
+  return bounds;
+}
+
 template <int Dim>
 void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, bool free_surface, bool interfaces, double max_offset,
                     RemeshStats& stats) {
@@ -1133,11 +1174,23 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
       if (rate > 0.0) lowest[static_cast<std::size_t>(k)] = std::max(lowest[static_cast<std::size_t>(k)], -0.5 * measure_before[t] / rate);
     }
   }
+  const auto at_wall = wall_bounds(mesh, moved, lowest, highest);
   double target_total = 0.0;
   for (const double v : target) target_total += v;
   std::vector<double> offset(count, 0.0);  // per node, the total so far
   std::vector<Vec<Dim>> start(count);
   for (std::size_t k = 0; k < count; ++k) start[k] = nodes.x[static_cast<std::size_t>(moved.groups.node[k])];
+  stats.wall_contacts = 0;
+  // A node that reached its wall bound is pinned there: the other nodes of its group carry
+  // its share of the correction (leaving the volume short instead cost the Fritz flume's
+  // water 1% of drift, cases/fritz-2d at RES=ci).
+  const auto pin_at_walls = [&] {
+    for (std::size_t k = 0; k < count; ++k) {
+      if (pinned[k] || !at_wall.reached(k, offset[k])) continue;
+      pinned[k] = 1;
+      ++stats.wall_contacts;
+    }
+  };
   for (int iteration = 0; iteration < 6; ++iteration) {
     const auto current = volume();
     std::vector<double> error(buckets, 0.0);
@@ -1173,6 +1226,7 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
       const auto i = static_cast<std::size_t>(moved.groups.node[k]);
       offset[k] = dot(sub(nodes.x[i], start[k]), moved.direction[k]);
     }
+    pin_at_walls();
   }
   stats.surface_nodes_moved = stats.interface_nodes_moved = 0;
   stats.max_surface_offset = stats.max_interface_offset = 0.0;

@@ -80,8 +80,9 @@
 // remesher did not build (prep's part elements, which only hand on their materials): the
 // first Delaunay domain, wedges included, is the PFEM domain. The offset is bounded by
 // max_surface_offset h per remesh (what is left stays), a node whose move would turn a
-// flat sliver over is pinned, and one the move would take through a wall stops at it
-// (solver/mesh/wall_contact.hpp). Kratos' PFEM offsets the free surface the same way against
+// flat sliver over is pinned, and one the move would take through a wall (or within the wall
+// contact's clearance of it, solver/mesh/wall_contact.hpp) stops there and is pinned: the
+// other nodes of its material carry its share. Kratos' PFEM offsets the free surface the same way against
 // the initial volume; here the reference is the previous mesh, so that the scheme's own
 // volume error stays visible.
 //

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace slidewave::solver {
 namespace {
@@ -95,6 +96,69 @@ TEST(WallContact, DropsDoNotFallThroughTheFloor) {
   std::size_t fluid = 0;
   for (const auto kind : simulation.mesh().nodes.kind) fluid += kind == NodeKind::fluid ? 1 : 0;
   EXPECT_EQ(fluid, 7u);  // puddle top (4) and drops (3): none lost
+}
+
+// The remesher's volume correction moves free-surface nodes along their outward normal, which
+// on the underside of a film lifting off the bed points into the bed. A water block 0.2 m x
+// 0.1 m (h = 2.5 cm) whose bottom row lies 2.5 mm (0.1 h) above a floor much coarser than the
+// water (its two nodes 1.2 m apart, as the terrain under a fine lake): no element joins the
+// block to it, its bottom row is free surface. A top node pulled up 3 h stretches its
+// elements, which the rebuild drops: the correction gives back their area with offsets up
+// to 0.25 h per node, more than the bottom row's 0.1 h to the floor. Without the wall bounds
+// the bottom row went through the floor (to -0.03 h); with them it stops at the contact's
+// clearance, 0.05 h off the floor, and the other surface nodes carry its share.
+struct CorrectedBlock {
+  double lowest = 1.0;        // lowest fluid node after the correction
+  double volume_error = 0.0;  // |after - before| / before of the remesh
+  std::size_t wall_contacts = 0;
+};
+
+CorrectedBlock correct_block_above_floor(bool with_walls) {
+  const double h = 0.025, gap = 0.1 * h;
+  ParticleMesh<2> mesh;
+  mesh.material_names = {"water"};
+  const auto add = [&](double x, double y, NodeKind kind) {
+    NodeValues<2> node;
+    node.x = {x, y};
+    node.kind = kind;
+    node.group = kind == NodeKind::fluid ? BoundaryGroup::none : BoundaryGroup::terrain;
+    node.normal = kind == NodeKind::fluid ? Vec<2>{} : Vec<2>{0.0, -1.0};
+    node.material = kind == NodeKind::fluid ? 0 : -1;
+    node.h = h;
+    mesh.nodes.push_back(node);
+  };
+  add(-0.5, 0.0, NodeKind::rigid_noslip);
+  add(0.7, 0.0, NodeKind::rigid_noslip);
+  mesh.walls.corners.push_back({Vec<2>{-0.5, 0.0}, Vec<2>{0.7, 0.0}});
+  for (int j = 0; j <= 4; ++j)
+    for (int i = 0; i <= 8; ++i) add(h * i, gap + h * j, NodeKind::fluid);
+  if (!with_walls) mesh.walls = {};
+  RemeshSettings settings;
+  settings.manage_nodes = false;  // the correction alone
+  remesh<2>(mesh, settings);      // builds the mesh the next remesh restores the volume of
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i)  // the middle node of the top row
+    if (mesh.nodes.kind[i] == NodeKind::fluid && std::abs(mesh.nodes.x[i][0] - 4 * h) < 1e-9 &&
+        std::abs(mesh.nodes.x[i][1] - (gap + 4 * h)) < 1e-9)
+      mesh.nodes.x[i][1] += 3.0 * h;
+  mesh.nodes.x_old = mesh.nodes.x;
+  const auto stats = remesh<2>(mesh, settings);
+  CorrectedBlock result;
+  result.volume_error = std::abs(stats.volume_after - stats.volume_before) / stats.volume_before;
+  result.wall_contacts = stats.wall_contacts;
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+    if (mesh.nodes.kind[i] == NodeKind::fluid) result.lowest = std::min(result.lowest, mesh.nodes.x[i][1]);
+  return result;
+}
+
+TEST(WallContact, TheRemeshersVolumeCorrectionStopsAtTheWallAndStillRestoresTheVolume) {
+  const auto without = correct_block_above_floor(false);
+  ASSERT_LT(without.lowest, 0.0) << "the correction never reached the floor: the test lost its point";
+  const auto with = correct_block_above_floor(true);
+  EXPECT_GT(with.wall_contacts, 0u);
+  EXPECT_NEAR(with.lowest, WallContact<2>{}.clearance * 0.025, 1e-12) << "the bottom row did not stop at its clearance";
+  EXPECT_LT(with.volume_error, 1e-6) << "the stopped nodes' share of the volume was not carried by the others";
+  std::printf("without walls: lowest %.3g m, volume error %.2e; with: lowest %.3g m, volume error %.2e, %zu stopped\n",
+              without.lowest, without.volume_error, with.lowest, with.volume_error, with.wall_contacts);
 }
 
 TEST(WallContact, PathThroughTheVertexOfTwoFacesIsStopped2D) {

@@ -32,8 +32,19 @@ lab_case(bingham-slump 300)
 lab_case(sliding-block 300 --known-failing "basal20: gravel ${volume_drift}")
 lab_case(rzadkiewicz-2d 600)
 # 3D at h = 10 cm to t = 0.85 s (dt 4 ms; 42 s of CPU): the profiles at 0.4 s and 0.8 s and the
-# volumes; the slide's peak velocity comes later (medium and full run the 1.6 s).
-lab_case(rzadkiewicz-3d 900)
+# volumes; the slide's peak velocity comes later (medium and full run the 1.6 s). Known failing:
+# the peak sand node speed (7.5 m/s at 0.80 s, x = 0.29 m, z = 1.54 m) is not the slide's. The
+# free-slip side walls' nodes at the still-water line (z = 1.6 m, the flume is 2 h wide) are
+# in elements of three wall nodes and one water node; the water surface drops over the slide,
+# the wall nodes cannot follow, the elements stretch in tension (-3 kPa) and pull the nodes'
+# tangential velocity down to 18 m/s by 0.46 s, and the water at the top of the ramp with
+# them (20 m/s at 0.52 s). Main has it too (the same steps to the bit until 0.70 s); its sand
+# peak there was 1.84 m/s at 0.50 s, a node going up. From 0.70 s the wall contact keeps
+# those water nodes off the ramp (five put back, 2.4-8.7 m/s into it), the run differs, and a
+# spurious node sampled at a snapshot is sand. With the side walls no-slip nothing of it:
+# water and sand below 0.84 m/s over the run. The slip nodes at a free surface are the
+# scheme's business (issue 3), not the slide's.
+lab_case(rzadkiewicz-3d 900 --known-failing "slide peak velocity")
 
 # Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the
 # volumes: the subaqueous runout and duration against Eq. 12 and the P3 crest (0.162 m against

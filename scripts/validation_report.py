@@ -181,7 +181,7 @@ NOT_EXECUTABLE_SOURCE = (":!docs", ":!cases", ":!scripts", ":!tests", ":!bench",
 def source_commit(repo, pathspec=()):
     """The checkout's commit (with a pathspec: the newest commit changing those paths), marked
     when tracked files there differ from it."""
-    if pathspec:
+    if any(not p.startswith(":!docs/validation") for p in pathspec):
         commit = git_output(repo, "rev-list", "-1", "--abbrev-commit", "HEAD", "--", ".", *pathspec)
     else:
         commit = git_output(repo, "rev-parse", "--short", "HEAD")
@@ -538,7 +538,8 @@ def main():
     if unknown:
         print(f"validate: no case with a validate target: {', '.join(unknown)} (cases: {', '.join(names)})")
         return 3
-    commit = source_commit(repo)
+    # The report's own outputs do not make the checkout "changed": regenerating it is not.
+    commit = source_commit(repo, (":!docs/validation.md", ":!docs/validation"))
     # Only when running: then `make validate` has just built the executable from this checkout.
     builds = record_build(repo, None if args.no_run else args.slidewave, source_commit(repo, NOT_EXECUTABLE_SOURCE))
     has_executable = bool(args.slidewave) and os.path.isfile(args.slidewave)

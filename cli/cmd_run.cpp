@@ -450,6 +450,7 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   solver::EscapeDomain<Dim> escape;
   escape.enabled = true;
   escape.plan_margin = !config.terrain;  // terrain: the AOI's edge is the end of the world
+  escape.node_share = s.volume_reference == "initial";  // the remesher refills the rest (escaped_nodes.hpp)
   simulation.set_escape_domain(escape);
   if (restart) simulation.resume(restart->time);
 

@@ -4,8 +4,8 @@
 #                   here (build/, run/, out/, logs/ with each stage's time and memory)
 #   make vajont     the Vajont case at demo resolution (60 m, dt 0.25 s, 2 threads): prep ->
 #                   run -> post -> the table of ours against the paper (cases/vajont, RES=demo).
-#                   It does NOT finish in 15 minutes yet and does not show the event (README.md
-#                   says what stops it): not the default.
+#                   It now finishes (11 min on the loaded machine, one thread) and shows the
+#                   event, but does not keep the water's volume yet (README.md): not the default.
 #   make check      only `slidewave validate` of the lab case file
 #
 # Times on this project's 2-core machine: README.md.

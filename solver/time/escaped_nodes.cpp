@@ -89,11 +89,12 @@ EscapeResult remove_escaped_nodes(ParticleMesh<Dim>& mesh, const EscapeDomain<Di
     const auto& element = mesh.elements.nodes[e];
     const auto kept = [&](std::int32_t node) { return keep[static_cast<std::size_t>(node)] != 0; };
     if (std::all_of(element.begin(), element.end(), kept)) continue;
+    const auto leaving = static_cast<double>(Dim + 1 - std::count_if(element.begin(), element.end(), kept));
     std::array<Vec<Dim>, Dim + 1> x;
     for (int a = 0; a < Dim + 1; ++a) x[a] = nodes.x[static_cast<std::size_t>(element[a])];
     const auto material = static_cast<std::size_t>(std::max(mesh.elements.material[e], 0));
     result.volume_per_material[std::min(material, result.volume_per_material.size() - 1)] +=
-        std::abs(simplex_measure<Dim>(x));
+        std::abs(simplex_measure<Dim>(x)) * (domain.node_share ? leaving / (Dim + 1) : 1.0);
   }
 
   std::vector<std::int32_t> new_index(n, -1);

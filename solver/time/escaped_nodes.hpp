@@ -56,6 +56,13 @@ struct EscapeDomain {
   // wall where the AOI cuts a lake) has left the modelled world; with the margin it fell for
   // hundreds of metres beside the terrain first (140 m/s on the Vajont demo, dt cut to 0.17 s).
   bool plan_margin = true;
+  // Count only the escaping nodes' own share of the dropped elements (V_e / (Dim + 1) per
+  // escaping node) instead of the whole elements (header). Right when the remesher aims at
+  // the initial volume minus the escaped one (RemeshSettings::reference_volume): it refills
+  // the dropped elements' room from the nodes left, so counting them whole takes their volume
+  // from the lake too. Measured on the Vajont demo: 2.52e7 m3 of water "escaped" whole against
+  // 6.05e6 m3 through the sections it left by (the dam, the east edge), water -13.5 % at 100 s.
+  bool node_share = false;
   // Optional: true when a point is under the terrain (by more than the caller's tolerance).
   std::function<bool(const Vec<Dim>&)> below_ground;
 

@@ -13,6 +13,7 @@
 //
 //   remesh_volume_audit [--dim 2|3] [--cells N] [--end-T T] [--dt S] [--alpha A]
 //                       [--two-materials] [--no-manage] [--steps]   (one line per step)
+//                       [--no-initial-target]  (the first remesh without RemeshSettings::initial_volume)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +41,7 @@ struct Options {
   bool two_materials = false;
   bool manage = true;
   bool per_step = false;
+  bool no_initial_target = false;
 };
 
 // An element by the positions of its nodes (sorted): nodes keep their exact positions
@@ -69,6 +71,38 @@ std::string kind_of(const ParticleMesh<Dim>& mesh, std::size_t e, const std::vec
   }
   return "rigid " + std::to_string(rigid) + (slip > 0 ? " (slip " + std::to_string(slip) + ")" : "") + " surface " +
          std::to_string(free);
+}
+
+// Flat slivers of a mesh (solver::is_flat_sliver, geometry.hpp), by how many of
+// their faces are boundary faces (0: interior; 2 or more: dropping one moves no node onto
+// the boundary), and the lowest quality of any element.
+struct SliverCensus {
+  std::size_t slivers = 0;
+  std::array<std::size_t, 5> by_exposed_faces{};
+  std::size_t with_free_surface_node = 0;
+  double min_quality = 1.0;
+};
+
+template <int Dim>
+SliverCensus sliver_census(const ParticleMesh<Dim>& mesh) {
+  SliverCensus census;
+  std::vector<int> exposed(mesh.elements.size(), 0);
+  for (const auto e : mesh.boundary.element) ++exposed[static_cast<std::size_t>(e)];
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    std::array<Vec<Dim>, Dim + 1> p{};
+    bool surface = false;
+    for (int k = 0; k <= Dim; ++k) {
+      const auto i = static_cast<std::size_t>(mesh.elements.nodes[e][static_cast<std::size_t>(k)]);
+      p[static_cast<std::size_t>(k)] = mesh.nodes.x[i];
+      surface = surface || mesh.nodes.free_surface[i];
+    }
+    census.min_quality = std::min(census.min_quality, simplex_quality<Dim>(p));
+    if (!is_flat_sliver<Dim>(p)) continue;
+    ++census.slivers;
+    ++census.by_exposed_faces[static_cast<std::size_t>(std::min(exposed[e], 4))];
+    census.with_free_surface_node += surface ? 1 : 0;
+  }
+  return census;
 }
 
 struct Audit {
@@ -104,6 +138,7 @@ Options parse(int argc, char** argv) {
     else if (arg == "--two-materials") o.two_materials = true;
     else if (arg == "--no-manage") o.manage = false;
     else if (arg == "--steps") o.per_step = true;
+    else if (arg == "--no-initial-target") o.no_initial_target = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", arg.c_str());
       std::exit(3);
@@ -178,6 +213,10 @@ int audit_run(const Options& options) {
   RemeshSettings settings;
   settings.alpha = options.alpha;
   settings.manage_nodes = options.manage;
+  // The first remesh's target: the initial elements' volume, or the column's (nodes only).
+  settings.initial_volume = measure_per_material(mesh);
+  if (mesh.elements.size() == 0) settings.initial_volume = {2.0 * a * a * (Dim == 3 ? a : 1.0)};
+  if (options.no_initial_target) settings.initial_volume.clear();
 
   Audit audit;
   audit.volume0 = 2.0 * a * a * (Dim == 3 ? a : 1.0);
@@ -185,6 +224,7 @@ int audit_run(const Options& options) {
   std::vector<double> after_remesh(materials, 0.0);
   std::vector<double> initial_material = measure_per_material(mesh);
   RemeshStats last;
+  SliverCensus census;
 
   const auto remesher = [&](ParticleMesh<Dim>& m) {
     const auto before = measure_per_material(m);
@@ -201,6 +241,7 @@ int audit_run(const Options& options) {
     uncorrected.conserve_volume = false;
     remesh<Dim>(rebuilt, uncorrected);
     last = remesh<Dim>(m, settings);
+    census = sliver_census(m);
     const auto after = measure_per_material(m);
     double total_before = 0.0, total_after = 0.0;
     for (std::size_t k = 0; k < materials; ++k) {
@@ -244,6 +285,9 @@ int audit_run(const Options& options) {
       std::printf(" removed %zu inserted %zu isolated %zu rebuilt %+.2e corrected %+.2e max offset %.2f h\n", last.nodes_removed,
                   last.nodes_inserted, last.isolated_nodes, (last.volume_rebuilt - last.volume_before) / audit.volume0,
                   (last.volume_after - last.volume_rebuilt) / audit.volume0, last.max_surface_offset);
+      std::printf("      slivers %zu (exposed faces 0/1/2/3+: %zu/%zu/%zu/%zu, with a surface node %zu) min quality %.2e\n",
+                  census.slivers, census.by_exposed_faces[0], census.by_exposed_faces[1], census.by_exposed_faces[2],
+                  census.by_exposed_faces[3] + census.by_exposed_faces[4], census.with_free_surface_node, census.min_quality);
     }
     return true;
   });

@@ -2,6 +2,7 @@
 // output. Header-only: these are called in the innermost loops.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "solver/mesh/particle_mesh.hpp"
@@ -52,6 +53,50 @@ inline double simplex_measure(const std::array<Vec<Dim>, Dim + 1>& p) {
     const auto a = sub(p[1], p[0]), b = sub(p[2], p[0]), c = sub(p[3], p[0]);
     return dot(a, cross(b, c)) / 6.0;
   }
+}
+
+// Shape quality of a simplex: its measure over that of the regular simplex on its longest
+// edge. 1 for the regular simplex, 0.27 for the six tetrahedra of a cube, 0.5 for the two
+// triangles of a square; near 0 for a flat sliver or a needle.
+template <int Dim>
+inline double regular_measure_on_longest_edge(const std::array<Vec<Dim>, Dim + 1>& p) {
+  double longest2 = 0.0;
+  for (int a = 0; a <= Dim; ++a)
+    for (int b = a + 1; b <= Dim; ++b) {
+      const auto d = sub(p[static_cast<std::size_t>(a)], p[static_cast<std::size_t>(b)]);
+      longest2 = std::max(longest2, dot(d, d));
+    }
+  return Dim == 2 ? std::sqrt(3.0) / 4.0 * longest2 : std::pow(longest2, 1.5) / (6.0 * std::sqrt(2.0));
+}
+
+template <int Dim>
+inline double simplex_quality(const std::array<Vec<Dim>, Dim + 1>& p) {
+  const double regular = regular_measure_on_longest_edge<Dim>(p);
+  return regular > 0.0 ? std::abs(simplex_measure<Dim>(p)) / regular : 0.0;
+}
+
+// A flat sliver: quality below 0.02 (under 1% of the volume of a cube's tetrahedron on the
+// same edges) with no edge shorter than a quarter of the longest, i.e. nodes spread over a
+// plane, not two nodes come close (a needle, which node removal handles). The Delaunay
+// tetrahedralization of nearly co-spherical nodes (a lattice moved by one step) makes them by
+// the hundred: four nearly co-planar nodes of a lattice cell (solver/remesh/remesh.hpp,
+// "Slivers"). Their shape-function gradients, of the order of a face area over a volume that
+// is a rounding of the mesh's, are not the flow's. A flat triangle of that kind has a
+// circumradius far above the alpha test's, so in 2D no kept element is one.
+inline constexpr double sliver_quality = 0.02;
+inline constexpr double sliver_shortest_edge = 0.25;
+
+template <int Dim>
+inline bool is_flat_sliver(const std::array<Vec<Dim>, Dim + 1>& p) {
+  if (!(simplex_quality<Dim>(p) < sliver_quality)) return false;
+  double shortest2 = INFINITY, longest2 = 0.0;
+  for (int a = 0; a <= Dim; ++a)
+    for (int b = a + 1; b <= Dim; ++b) {
+      const auto d = sub(p[static_cast<std::size_t>(a)], p[static_cast<std::size_t>(b)]);
+      shortest2 = std::min(shortest2, dot(d, d));
+      longest2 = std::max(longest2, dot(d, d));
+    }
+  return shortest2 >= sliver_shortest_edge * sliver_shortest_edge * longest2;
 }
 
 // Circumradius of a simplex. 2D: R = abc / (4 A). 3D: from the circumcentre solving

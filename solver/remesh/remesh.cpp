@@ -228,6 +228,36 @@ constexpr std::int32_t status_wall_wedge = -2;    // rigid-only, inside the wall
 constexpr std::int32_t status_wedge_kept = -3;    // minus the layer: such a wedge reached from fluid cells
 constexpr int wedge_layers = 3;  // enough for a 4-element-wide box (measured: 2 layers leave 0.2% dry)
 
+bool kept_status(std::int32_t status) { return status == status_fluid || status < status_wedge_kept; }
+
+// Flat slivers on the boundary of the kept cells are dropped (remesh.hpp, "Slivers"): a kept
+// sliver with two or more faces on the boundary (towards a dropped or infinite cell) has all
+// four nodes on those faces, so without it the boundary runs through the same nodes, over
+// its other faces, and no node changes between interior and boundary; the volume it takes
+// away is a rounding. Kept, such a sliver lies in the free surface, and the volume
+// correction could move none of its nodes without turning it over. Dropping one can expose
+// the next one of a row of slivers in the same plane: passes until none is left.
+template <int Dim>
+void drop_surface_slivers(Triangulation<Dim>& t, const Nodes<Dim>& nodes, RemeshStats& stats) {
+  stats.dropped_slivers = 0;
+  for (int pass = 0; pass < 8; ++pass) {
+    std::size_t dropped = 0;
+    for (auto c : Cgal<Dim>::cells(t)) {
+      if (!kept_status(c->info())) continue;
+      int exposed = 0;
+      for (int k = 0; k <= Dim; ++k) {
+        const auto nb = c->neighbor(k);
+        if (t.is_infinite(nb) || !kept_status(nb->info())) ++exposed;
+      }
+      if (exposed < 2 || !is_flat_sliver<Dim>(positions(nodes, cell_nodes<Dim>(c)))) continue;
+      c->info() = no_index;
+      ++dropped;
+    }
+    stats.dropped_slivers += dropped;
+    if (dropped == 0) break;
+  }
+}
+
 // The alpha-shape and rigid filters: the cell info becomes the element index (-1: dropped).
 //
 // Simplices made only of rigid nodes are walls and are dropped, with one exception: the
@@ -280,10 +310,11 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
     }
     if (!grew) break;
   }
+  drop_surface_slivers<Dim>(t, nodes, stats);
   std::int32_t next = 0;
   for (auto c : Cgal<Dim>::cells(t)) {
     const std::int32_t status = c->info();
-    if (status == status_fluid || status < status_wedge_kept) {
+    if (kept_status(status)) {
       c->info() = next++;
     } else {
       const auto ids = cell_nodes<Dim>(c);
@@ -924,10 +955,13 @@ std::vector<double> step_transfer(const ParticleMesh<Dim>& mesh, std::size_t buc
     std::array<Vec<Dim>, Dim + 1> p{};
     for (int k = 0; k <= Dim; ++k) p[static_cast<std::size_t>(k)] = nodes.x_old[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
     const double measure = simplex_measure<Dim>(p);
-    if (!(measure > 0.0)) return {};
+    // A flat sliver may have been turned over by the last correction (restore_volume): its
+    // signed measure, then and now, is its share.
+    const bool sliver = is_flat_sliver<Dim>(p);
+    if (!(measure > 0.0) && !sliver) return {};
     const std::size_t b = bucket_of(mesh.elements.material[e], buckets);
     start[b] += measure;
-    now[b] += element_volume(nodes, ids);
+    now[b] += sliver ? simplex_measure<Dim>(positions(nodes, ids)) : element_volume(nodes, ids);
   }
   double start_total = 0.0, now_total = 0.0;
   for (std::size_t b = 0; b < buckets; ++b) {
@@ -1026,15 +1060,17 @@ std::vector<double> solve_dense(std::vector<std::vector<double>> a, std::vector<
 template <int Dim>
 std::vector<double> newton_step(const ParticleMesh<Dim>& mesh, const OffsetDirections<Dim>& moved, const std::vector<char>& pinned,
                                 const std::vector<std::int32_t>& slot, const std::vector<std::size_t>& touched,
-                                const std::vector<double>& error, const std::vector<double>& target) {
+                                const std::vector<double>& sliver_floor, const std::vector<double>& error,
+                                const std::vector<double>& target) {
   const Nodes<Dim>& nodes = mesh.nodes;
   const std::size_t buckets = error.size(), groups = moved.groups.count;
   std::vector<std::vector<double>> jacobian(buckets, std::vector<double>(groups, 0.0));
-  for (const auto e : touched) {
+  for (std::size_t t = 0; t < touched.size(); ++t) {
+    const auto e = touched[t];
     const auto& ids = mesh.elements.nodes[e];
     const auto p = positions(nodes, ids);
     const double measure = simplex_measure<Dim>(p);
-    const double sign = measure < 0.0 ? -1.0 : 1.0;
+    const double sign = measure < 0.0 && !(sliver_floor[t] > 0.0) ? -1.0 : 1.0;  // slivers: signed (restore_volume)
     const std::size_t m = bucket_of(mesh.elements.material[e], buckets);
     for (int v = 0; v <= Dim; ++v) {
       const auto k = slot[static_cast<std::size_t>(ids[static_cast<std::size_t>(v)])];
@@ -1125,22 +1161,49 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
     else
       fixed[bucket_of(mesh.elements.material[e], buckets)] += element_volume(nodes, ids);
   }
+  // A sliver that may turn over (below: sliver_floor > 0) counts with its signed measure:
+  // turned over, it is an overlap of its neighbours, which the signed sum takes back, and
+  // the volume stays affine in each node's offset (|measure| kinks at the flip, which held
+  // the Newton step of the two-material balance off its target: share errors 3%).
+  std::vector<double> sliver_floor(touched.size(), 0.0);
   const auto volume = [&] {
     auto v = fixed;
-    for (const auto e : touched) v[bucket_of(mesh.elements.material[e], buckets)] += element_volume(nodes, mesh.elements.nodes[e]);
+    for (std::size_t t = 0; t < touched.size(); ++t) {
+      const auto e = touched[t];
+      const double measure = simplex_measure<Dim>(positions(nodes, mesh.elements.nodes[e]));
+      v[bucket_of(mesh.elements.material[e], buckets)] += sliver_floor[t] > 0.0 ? measure : std::abs(measure);
+    }
     return v;
   };
-  // The rebuilt mesh may hold flat slivers (Delaunay of nearly co-spherical nodes): a node
-  // whose move would turn one of them over is pinned, the others carry its share.
+  // Each element bounds the offsets of its moved nodes (below) and pins them if it turns
+  // over anyway. A flat sliver inside the mesh (remesh.hpp, "Slivers") may turn over, but
+  // only so far that it stays a sliver (measure down to -its sliver floor, the quality
+  // bound times the regular simplex on its longest edge): its measure is a rounding of the
+  // volume, the scheme leaves it out of its assembly, and held at its first flip, as the
+  // other elements are, it would hold the free surface still (the 3D dam break: 49 of 56
+  // surface nodes held, the correction stopped at 15% of what the rebuild added). Not a
+  // sliver with a node of a material interface, which the balance moves: it holds its
+  // nodes as before (the 3D stirred slide of test_submerged_volume drifts 2.4e-4 so, 4.7e-4
+  // with its slivers turned over).
   std::vector<double> measure_before(touched.size());
-  for (std::size_t k = 0; k < touched.size(); ++k)
-    measure_before[k] = simplex_measure<Dim>(positions(nodes, mesh.elements.nodes[touched[k]]));
+  for (std::size_t k = 0; k < touched.size(); ++k) {
+    const auto p = positions(nodes, mesh.elements.nodes[touched[k]]);
+    measure_before[k] = simplex_measure<Dim>(p);
+    const auto& ids = mesh.elements.nodes[touched[k]];
+    const bool on_interface = std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) {
+      const auto j = slot[static_cast<std::size_t>(i)];
+      return j >= 0 && moved.groups.group[static_cast<std::size_t>(j)] >= buckets;
+    });
+    if (!on_interface && is_flat_sliver<Dim>(p)) sliver_floor[k] = sliver_quality * regular_measure_on_longest_edge<Dim>(p);
+  }
   std::vector<char> pinned(count, 0);
   const auto pin_flipped = [&] {
     bool any = false;
     for (std::size_t k = 0; k < touched.size(); ++k) {
       const auto& ids = mesh.elements.nodes[touched[k]];
-      if (!(measure_before[k] > 0.0) || simplex_measure<Dim>(positions(nodes, ids)) > 0.0) continue;
+      const bool sliver = sliver_floor[k] > 0.0;
+      if (!sliver && !(measure_before[k] > 0.0)) continue;
+      if (simplex_measure<Dim>(positions(nodes, ids)) > (sliver ? -2.0 * sliver_floor[k] : 0.0)) continue;
       for (const auto i : ids) {
         const auto j = slot[static_cast<std::size_t>(i)];
         if (j < 0 || pinned[static_cast<std::size_t>(j)]) continue;
@@ -1152,8 +1215,8 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
   };
   // Each node's admissible offsets: along its direction the measure of an element is affine
   // in the node's offset, so the offset that would flatten an element is known; a node may
-  // go half way there (the others moving at once make the pinning above the safety net).
-  // A sliver thus holds its nodes nearly still instead of pinning them at the first flip.
+  // go half way there (the others moving at once make the pinning above the safety net), or
+  // in a sliver to its floor on the other side.
   std::vector<double> lowest(count), highest(count);
   for (std::size_t k = 0; k < count; ++k) {
     const double limit = max_offset * nodes.h[static_cast<std::size_t>(moved.groups.node[k])];
@@ -1161,7 +1224,8 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
     highest[k] = limit;
   }
   for (std::size_t t = 0; t < touched.size(); ++t) {
-    if (!(measure_before[t] > 0.0)) continue;
+    const double loss = sliver_floor[t] > 0.0 ? measure_before[t] + sliver_floor[t] : 0.5 * measure_before[t];
+    if (!(loss > 0.0)) continue;
     const auto& ids = mesh.elements.nodes[touched[t]];
     const auto p = positions(nodes, ids);
     for (int v = 0; v <= Dim; ++v) {
@@ -1170,8 +1234,8 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
       auto q = p;
       q[static_cast<std::size_t>(v)] = add(q[static_cast<std::size_t>(v)], moved.direction[static_cast<std::size_t>(k)]);
       const double rate = simplex_measure<Dim>(q) - measure_before[t];  // per unit offset
-      if (rate < 0.0) highest[static_cast<std::size_t>(k)] = std::min(highest[static_cast<std::size_t>(k)], 0.5 * measure_before[t] / -rate);
-      if (rate > 0.0) lowest[static_cast<std::size_t>(k)] = std::max(lowest[static_cast<std::size_t>(k)], -0.5 * measure_before[t] / rate);
+      if (rate < 0.0) highest[static_cast<std::size_t>(k)] = std::min(highest[static_cast<std::size_t>(k)], loss / -rate);
+      if (rate > 0.0) lowest[static_cast<std::size_t>(k)] = std::max(lowest[static_cast<std::size_t>(k)], -loss / rate);
     }
   }
   const auto at_wall = wall_bounds(mesh, moved, lowest, highest);
@@ -1200,7 +1264,7 @@ void restore_volume(ParticleMesh<Dim>& mesh, const std::vector<double>& target, 
       if (std::abs(error[b]) > 1e-12 * target_total) converged = false;
     }
     if (converged) break;
-    const auto step = newton_step(mesh, moved, pinned, slot, touched, error, target);
+    const auto step = newton_step(mesh, moved, pinned, slot, touched, sliver_floor, error, target);
     const auto move = [&](bool commit) {
       for (std::size_t k = 0; k < count; ++k) {
         const auto i = static_cast<std::size_t>(moved.groups.node[k]);
@@ -1275,16 +1339,24 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
     return s;
   };
   stats.volume_rebuilt = stats.volume_after = sum(volume_per_bucket(mesh, buckets));
-  if (previous.valid) {
-    stats.volume_before = sum(previous.volume);
-    // The free surface is not moved on the first remesh of a mesh the remesher did not
-    // build (prep's part elements, no boundary faces): the Delaunay domain of the nodes,
-    // with the wedges where a free surface meets a wall, is the PFEM domain from then on,
-    // and giving those wedges' volume back would shift a lake's level (measured: 1.2 m on
-    // the 60 m Tujunga lake). The material interfaces are balanced on every remesh (the
-    // first one included: prep's interface is not a Delaunay one); where the free surface
-    // is not corrected, the new domain goes to the material the vote gave it.
-    const bool free_surface = settings.conserve_volume && previous.built_by_remesher;
+  if (previous.valid) stats.volume_before = sum(previous.volume);
+  // The first remesh of a mesh the remesher did not build (nodes only, or prep's part
+  // elements: no boundary faces) has no previous Delaunay domain to keep. With
+  // RemeshSettings::initial_volume it is corrected to that volume (remesh.hpp, "Volume");
+  // without, the free surface is not moved: the Delaunay domain of the nodes, with the
+  // wedges where a free surface meets a wall, is the PFEM domain from then on (giving those
+  // wedges' volume back to a lake whose walls are all wet shifts its level: measured 1.2 m
+  // on the 60 m Tujunga lake before the wetting rule). The material interfaces are balanced
+  // on every remesh (the first one included: prep's interface is not a Delaunay one); where
+  // the free surface is not corrected, the new domain goes to the material the vote gave it.
+  const bool first_build = !previous.built_by_remesher;
+  if (first_build && settings.conserve_volume && !settings.initial_volume.empty()) {
+    auto target = volume_per_bucket(mesh, buckets);
+    for (std::size_t b = 0; b + 1 < buckets && b < settings.initial_volume.size(); ++b) target[b] = settings.initial_volume[b];
+    restore_volume(mesh, target, true, interfaces, settings.max_surface_offset, stats);
+    stats.volume_after = sum(volume_per_bucket(mesh, buckets));
+  } else if (previous.valid) {
+    const bool free_surface = settings.conserve_volume && !first_build;
     if (free_surface || interfaces) {
       auto target = previous.volume;
       for (std::size_t b = 0; b < buckets; ++b) {
@@ -1298,6 +1370,8 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
       stats.volume_after = sum(volume_per_bucket(mesh, buckets));
     }
   }
+  stats.slivers = 0;
+  for (const auto& element : mesh.elements.nodes) stats.slivers += is_flat_sliver<Dim>(positions(mesh.nodes, element)) ? 1 : 0;
   stats.seconds_total = seconds_since(start);
   return stats;
 }

@@ -76,13 +76,19 @@
 // face of fluid nodes only) move along their outward normal, by one offset per material
 // (Newton, the derivative being that material's free-surface measure), until each material
 // has the volume the previous mesh had over the same nodes: the remesh then conserves
-// volume, and the scheme's steps alone change it. Not on the first remesh of a mesh the
-// remesher did not build (prep's part elements, which only hand on their materials): the
-// first Delaunay domain, wedges included, is the PFEM domain. The offset is bounded by
-// max_surface_offset h per remesh (what is left stays), a node whose move would turn a
-// flat sliver over is pinned, and one the move would take through a wall (or within the wall
-// contact's clearance of it, solver/mesh/wall_contact.hpp) stops there and is pinned: the
-// other nodes of its material carry its share. Kratos' PFEM offsets the free surface the same way against
+// volume, and the scheme's steps alone change it. The first remesh of a mesh the remesher
+// did not build (a cloud of nodes, or prep's part elements) has no previous Delaunay domain:
+// with RemeshSettings::initial_volume (the fluid region's volume per material: the tank of
+// a test, prep's elements) it is corrected to that volume the same way (the 3D dam-break
+// tank, nodes only: +4.1% at the first remesh without, the wedges from the column's surface
+// to the wall nodes one lattice step above and ahead); without, the first Delaunay domain,
+// wedges included, is the PFEM domain. The offset is bounded by
+// max_surface_offset h per remesh (what is left stays: a splash landing is corrected only by a
+// thin layer), and by its elements (none may lose more than half its measure; see Slivers
+// for theirs); a node whose move turns an element over anyway is pinned, and one the move
+// would take through a wall (or within the wall contact's clearance of it,
+// solver/mesh/wall_contact.hpp) stops there and is pinned: the other nodes of its material
+// carry its share. Kratos' PFEM offsets the free surface the same way against
 // the initial volume; here the reference is the previous mesh, so that the scheme's own
 // volume error stays visible.
 //
@@ -112,6 +118,22 @@
 // first remesh of prep's mesh the interfaces are balanced too (the free surface is not),
 // the new domain going to the material the vote gave it.
 //
+// Slivers: the Delaunay tetrahedralization of nearly co-spherical nodes (a lattice, as the
+// lab cases start from, moved by a step) holds flat slivers, four nearly co-planar nodes
+// whose circumsphere passes the alpha test (solver/mesh/geometry.hpp, is_flat_sliver;
+// measured on the 3D dam break at h = a/5: none at the first remesh of the exact lattice,
+// 76 at the second, ~100 for the next 0.5 in T). Their volume is a rounding, so they are
+// handled by where they are, not by the alpha test:
+//   - on the boundary (two or more faces towards dropped cells) a sliver is dropped: the
+//     boundary then runs over its other faces, through the same nodes (filter_cells,
+//     drop_surface_slivers). Kept, it lay in the free surface, where the volume correction
+//     could move none of its nodes without turning it over;
+//   - inside the mesh it stays (dropped, it would open a hole whose nodes the scheme would
+//     take for free surface). The volume correction lets it turn over as far as it stays a
+//     sliver, and counts it with its signed measure (restore_volume); the scheme leaves it
+//     out of its assembly (SchemeSettings::exclude_slivers).
+// In 2D a flat triangle has a circumradius far above alpha h: no kept element is one.
+//
 // Orientation: elements are positively oriented (counter-clockwise triangles, tetrahedra with
 // positive volume); boundary faces are oriented with the outward normal (2D: edge a->b has
 // the domain on its left; 3D: (b-a)x(c-a) points out of the domain).
@@ -135,6 +157,11 @@ struct RemeshSettings {
   double insertion_edge_ratio = 1.15; // longest edge / (sqrt(Dim) h) above which a node is inserted
   bool conserve_volume = true;        // restore each material's volume after the rebuild (see above)
   double max_surface_offset = 0.25;   // bound of that correction per remesh, in units of a node's h
+  // Volume per material of the initial fluid region (m^3, m^2 in 2D; index = material), the
+  // target of the first remesh of a mesh the remesher did not build (see "Volume"): a point
+  // cloud has no volume of its own, and prep's part elements have theirs. Empty: no target,
+  // that first Delaunay domain is the PFEM domain.
+  std::vector<double> initial_volume;
   // Wetting (see above): a dry wall node joins the fluid only where a fluid node comes closer
   // than this times the wall node's h (0.6 where used); 0, the default, turns the rule off
   // (every wall node counts as wet), as the lab cases were measured (case key
@@ -156,6 +183,8 @@ struct RemeshStats {
   std::size_t dropped_alpha = 0;      // removed by the alpha criterion
   std::size_t dropped_rigid = 0;      // made only of rigid nodes
   std::size_t dropped_dry = 0;        // joining fluid to a dry wall node it does not touch (wetting)
+  std::size_t dropped_slivers = 0;    // flat slivers on the boundary (see "Slivers")
+  std::size_t slivers = 0;            // flat slivers kept inside the mesh, after the correction
   std::size_t boundary_faces = 0;
   std::size_t free_surface_faces = 0;
   std::size_t free_surface_nodes = 0;

@@ -2,6 +2,7 @@
 
 #include "solver/fem/element_geometry.hpp"
 #include "solver/fem/fluid_element.hpp"
+#include "solver/mesh/geometry.hpp"
 
 #include <Eigen/Dense>
 
@@ -42,6 +43,7 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<fem::Tensor<Dim>> element_L;
   linalg::Vector R, dv, F, p;
   std::vector<std::uint8_t> element_ok;
+  std::vector<std::uint8_t> excluded;                // flat sliver left out of the assembly (settings)
   // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
   bool viscosity_from_this_step = false;
   int viscosity_updates = 0;  // Picard updates of mu_bar in this step
@@ -121,8 +123,39 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   w.element_volume.assign(ne, 0.0);
   w.element_L.assign(ne, fem::Tensor<Dim>{});
   w.element_ok.assign(ne, 1);
+  mark_excluded_slivers(mesh);
   element_viscosity_.assign(ne, 0.0);
   nodal_mass_.assign(n, 0.0);
+}
+
+// The flat slivers the assembly leaves out (SchemeSettings::exclude_slivers): every sliver,
+// except where one of its nodes is in no other element (that node would have no equation).
+template <int Dim>
+void TwoStepScheme<Dim>::mark_excluded_slivers(const ParticleMesh<Dim>& mesh) {
+  auto& w = *work_;
+  const std::size_t ne = mesh.elements.size();
+  w.excluded.assign(ne, 0);
+  excluded_slivers_ = 0;
+  if (!settings_.exclude_slivers) return;
+  std::vector<std::uint8_t> sliver(ne, 0);
+  std::vector<int> assembled(mesh.nodes.size(), 0);  // elements of the node that are no sliver
+  for (std::size_t e = 0; e < ne; ++e) {
+    std::array<Vec<Dim>, Dim + 1> x;
+    for (int a = 0; a < Dim + 1; ++a) x[a] = mesh.nodes.x[static_cast<std::size_t>(mesh.elements.nodes[e][a])];
+    sliver[e] = is_flat_sliver<Dim>(x) ? 1 : 0;
+    if (!sliver[e])
+      for (auto node : mesh.elements.nodes[e]) ++assembled[static_cast<std::size_t>(node)];
+  }
+  for (std::size_t e = 0; e < ne; ++e) {
+    if (!sliver[e]) continue;
+    const auto& element = mesh.elements.nodes[e];
+    if (std::any_of(element.begin(), element.end(), [&](std::int32_t i) { return assembled[static_cast<std::size_t>(i)] == 0; })) {
+      for (auto node : element) ++assembled[static_cast<std::size_t>(node)];
+      continue;
+    }
+    w.excluded[e] = 1;
+    ++excluded_slivers_;
+  }
 }
 
 // Projection of a node's velocity space: P = I (free), 0 (fixed), I - n n^T (normal).
@@ -163,9 +196,10 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
     fem::SimplexGeometry<Dim> g;
     double* Ke = w.element_K.data() + static_cast<std::size_t>(e) * packed;
     double* Re = w.element_R.data() + static_cast<std::size_t>(e) * m;
-    if (!fem::compute_geometry<Dim>(x, g)) {
-      w.element_ok[e] = 0;
-      all_ok = false;
+    const bool excluded = w.excluded[e] != 0;
+    if (excluded || !fem::compute_geometry<Dim>(x, g)) {
+      w.element_ok[e] = excluded ? 1 : 0;
+      all_ok = all_ok && excluded;
       std::fill(Ke, Ke + packed, 0.0);
       std::fill(Re, Re + m, 0.0);
       w.element_mass[e] = 0.0;
@@ -307,12 +341,14 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     double* He = w.element_H.data() + static_cast<std::size_t>(e) * packed;
     double* Fe = w.element_F.data() + static_cast<std::size_t>(e) * npe;
     fem::SimplexGeometry<Dim> g;
-    if (!fem::compute_geometry<Dim>(x, g)) {
-      all_ok = false;
+    const bool excluded = w.excluded[e] != 0;
+    if (excluded || !fem::compute_geometry<Dim>(x, g)) {
+      all_ok = all_ok && excluded;
       std::fill(He, He + packed, 0.0);
       std::fill(Fe, Fe + npe, 0.0);
       w.element_tau[e] = 0.0;
-      w.element_volume[e] = 0.0;
+      w.element_volume[e] = 0.0;  // its free-surface faces are skipped too
+      w.element_L[e] = fem::Tensor<Dim>{};
       continue;
     }
     const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];

@@ -73,6 +73,15 @@ struct SchemeSettings {
   // loosely after max_iterations are then further from converged: as the default it failed
   // rzadkiewicz-3d (sand at 17 m/s), fritz-2d and restart.cli.escape's volume balance.
   bool refactorize_momentum_every_iteration = true;
+  // Flat slivers (solver/mesh/geometry.hpp, is_flat_sliver: four nearly co-planar nodes,
+  // which the Delaunay mesh of a moved lattice has by the hundred) are left out of the
+  // assembly, as if of zero measure: what they hold is a rounding of the volume, while their
+  // stiffness goes like face area^2 / volume (K's Jacobi-CG: 760 iterations after a remesh
+  // of the 3D lattice column instead of 19; bench/solver/README.md) and their pressure force
+  // V p grad N_a, with |V|, flips when a step turns one over (a cut-back on nearly every
+  // 3D step). A sliver whose node would be left in no assembled element is kept. Measured
+  // when set_mesh is called (the remeshed step start), for the whole step.
+  bool exclude_slivers = true;
   linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
 };
@@ -122,12 +131,15 @@ class TwoStepScheme {
   const std::vector<double>& nodal_mass() const { return nodal_mass_; }
   // Apparent viscosity per element of the last assembly.
   const std::vector<double>& element_viscosity() const { return element_viscosity_; }
+  // Flat slivers left out of the assembly on the current mesh (SchemeSettings::exclude_slivers).
+  std::size_t excluded_slivers() const { return excluded_slivers_; }
 
  private:
   struct Workspace;
   bool assemble_momentum(const ParticleMesh<Dim>& mesh, double dt);
   bool assemble_pressure(const ParticleMesh<Dim>& mesh, double dt);
   void update_positions(ParticleMesh<Dim>& mesh, double dt) const;
+  void mark_excluded_slivers(const ParticleMesh<Dim>& mesh);
   linalg::Vector accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration);
 
   MaterialTable materials_;
@@ -135,6 +147,7 @@ class TwoStepScheme {
   std::unique_ptr<Workspace> work_;
   std::vector<double> nodal_mass_;
   std::vector<double> element_viscosity_;
+  std::size_t excluded_slivers_ = 0;
 };
 
 }  // namespace slidewave::solver

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "solver/mesh/geometry.hpp"
 #include "solver/mesh/measures.hpp"
 
 namespace slidewave {
@@ -97,6 +98,84 @@ TEST(Remesh, CubeColumnLatticeGivesTheExactVolume) {
     flux += solver::dot(a, solver::cross(solver::sub(mesh.nodes.x[f[1]], a), solver::sub(mesh.nodes.x[f[2]], a))) / 2.0;
   }
   EXPECT_NEAR(flux, 3.0 * 0.6 * 0.6 * 1.2, 1e-12);
+}
+
+// A lattice moved by one step: its nodes are nearly co-spherical, and Delaunay makes flat
+// slivers (solver/mesh/geometry.hpp, is_flat_sliver) by the hundred, as on the 3D dam break
+// after the first step (76 in a 1.5k-node column). Measured before the remesher handled them
+// (remesh.hpp, "Slivers"): 16 of them lay in the free surface (two or more boundary faces),
+// and the volume correction, which may not turn an element over, could move almost none of
+// the surface nodes (49 of 56 held still; the dam break's second remesh gave back 0.5% of
+// the 3.1% it had added).
+ParticleMesh<3> jittered_lattice_column(double h, double jitter) {
+  auto mesh = empty_mesh<3>();
+  add_lattice<3>(mesh, {0, 0, 0}, {6, 6, 12}, h, h);  // a 0.6 x 0.6 x 1.2 m column
+  solver::remesh(mesh, solver::RemeshSettings{});     // the first remesh builds the mesh
+  std::mt19937 random(12345);
+  for (auto& x : mesh.nodes.x)
+    for (auto& c : x) c += jitter * h * (2.0 * static_cast<double>(random()) / 4294967295.0 - 1.0);
+  return mesh;
+}
+
+TEST(RemeshSlivers, NoFlatSliverStaysOnTheBoundaryOfAMovedLattice) {
+  const double h = 0.1;
+  auto mesh = jittered_lattice_column(h, 0.02);
+  const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
+  EXPECT_GT(stats.dropped_slivers + stats.slivers, 20u) << "the moved lattice makes slivers: the test sees them";
+  std::vector<int> exposed(mesh.elements.size(), 0);
+  for (const auto e : mesh.boundary.element) ++exposed[static_cast<std::size_t>(e)];
+  std::size_t interior_slivers = 0;
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    std::array<Vec<3>, 4> p{};
+    for (int k = 0; k < 4; ++k) p[k] = mesh.nodes.x[mesh.elements.nodes[e][k]];
+    if (!solver::is_flat_sliver<3>(p)) continue;
+    EXPECT_LT(exposed[e], 2) << "element " << e << ": a flat sliver in the free surface";
+    ++interior_slivers;
+  }
+  EXPECT_EQ(interior_slivers, stats.slivers);
+  // The surface was not dented: every boundary node is still one of the lattice's faces.
+  for (const auto& face : mesh.boundary.nodes)
+    for (const auto i : face) {
+      const auto& x = mesh.nodes.x[i];
+      const bool on_box = std::abs(x[0]) < 0.05 * h || std::abs(x[1]) < 0.05 * h || std::abs(x[2]) < 0.05 * h ||
+                          std::abs(x[0] - 0.6) < 0.05 * h || std::abs(x[1] - 0.6) < 0.05 * h || std::abs(x[2] - 1.2) < 0.05 * h;
+      ASSERT_TRUE(on_box) << "node " << i << " became a boundary node inside the column";
+    }
+}
+
+TEST(RemeshSlivers, TheVolumeCorrectionOfAMovedLatticeReachesItsTarget) {
+  const double h = 0.1;
+  auto mesh = jittered_lattice_column(h, 0.02);
+  const auto stats = solver::remesh(mesh, solver::RemeshSettings{});
+  ASSERT_GT(stats.volume_before, 0.0);
+  EXPECT_GT(std::abs(stats.volume_rebuilt - stats.volume_before), 1e-6 * stats.volume_before) << "the rebuild changed the volume";
+  EXPECT_NEAR(stats.volume_after, stats.volume_before, 1e-9 * stats.volume_before);
+  EXPECT_LT(stats.max_surface_offset, solver::RemeshSettings{}.max_surface_offset) << "not stopped by the cap either";
+}
+
+TEST(RemeshVolume, TheFirstRemeshOfANodeCloudTakesTheInitialVolume) {
+  // A column of fluid nodes standing on a floor and against a wall of rigid nodes that go
+  // on above and ahead of it, like the dam-break tank: the alpha shape joins the column's
+  // surface to the wall nodes one step above and ahead, which a cloud of nodes alone cannot
+  // tell from water (the 3D dam break: +4.1% at its first remesh). With the column's volume
+  // as RemeshSettings::initial_volume the first remesh keeps exactly that volume.
+  const double h = 0.1;
+  auto mesh = empty_mesh<3>();
+  add_lattice<3>(mesh, {h, h, h}, {4, 3, 9}, h, h);  // water on [0, 0.5] x [0.1, 0.4] x [0, 1] m
+  const auto wall = [&](const Vec<3>& x) { add_node<3>(mesh, x, NodeKind::rigid_noslip, h); };
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 1; j <= 4; ++j) wall({i * h, j * h, 0.0});  // the floor under the column and 5 h ahead
+  for (int j = 1; j <= 4; ++j)
+    for (int k = 1; k <= 12; ++k) wall({0.0, j * h, k * h});  // the left wall, 2 h above the column
+  const double column = 0.5 * 0.3 * 1.0;  // the floor and the wall bound it
+  auto plain = mesh;
+  const auto uncorrected = solver::remesh(plain, solver::RemeshSettings{});
+  EXPECT_GT(uncorrected.volume_after, column * 1.005) << "the wedges to the walls: what the target corrects";
+  solver::RemeshSettings settings;
+  settings.initial_volume = {column};
+  const auto stats = solver::remesh(mesh, settings);
+  EXPECT_NEAR(stats.volume_after, column, 1e-9 * column);
+  EXPECT_NEAR(solver::total_measure(mesh), column, 1e-9 * column);
 }
 
 TEST(Remesh, ANodeFlyingAwayBecomesIsolated) {

@@ -128,7 +128,7 @@ double surge_front(const ParticleMesh<Dim>& mesh) {
 }
 
 // Runs the dam break to end_T with remeshing every step (default RemeshSettings, as
-// `slidewave run`) and returns one sample per step. SLIDEWAVE_VERBOSE=1 prints each step.
+// `slidewave run`, with the column's volume as the first remesh's target) and returns one sample per step. SLIDEWAVE_VERBOSE=1 prints each step.
 template <int Dim>
 std::vector<SurgeSample> run_dambreak_tank(const DamBreakTank& tank, const DamBreakRun& run) {
   SchemeSettings<Dim> scheme;
@@ -138,10 +138,12 @@ std::vector<SurgeSample> run_dambreak_tank(const DamBreakTank& tank, const DamBr
   time.end_time = run.end_T / time_scale;
   time.dt = run.dt;
   time.threads = run.threads;
-  const RemeshSettings remesh_settings;
+  const double volume0 = tank.width * tank.height * (Dim == 3 ? tank.depth : 1.0);
+  // The tank is nodes only: the column's volume is the first remesh's target (remesh.hpp).
+  RemeshSettings remesh_settings;
+  remesh_settings.initial_volume = {volume0};
   PfemSimulation<Dim> simulation(make_dambreak_tank<Dim>(tank), water_table(), scheme, time,
                                  [remesh_settings](ParticleMesh<Dim>& m) { remesh<Dim>(m, remesh_settings); });
-  const double volume0 = tank.width * tank.height * (Dim == 3 ? tank.depth : 1.0);
   std::vector<SurgeSample> samples;
   simulation.run([&](const StepReport& report, const ParticleMesh<Dim>& m) {
     SurgeSample s;

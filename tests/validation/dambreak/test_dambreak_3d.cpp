@@ -7,16 +7,16 @@
 // lattice: dambreak_tank.hpp) with `slidewave run`'s remesher settings, and the 2D dam
 // break of the same tank and lattice.
 //
-// TOLERANCES: the engine of this version does not meet that acceptance in 3D, so the bounds
-// below are GUARDS set from what main measures, not the acceptance. Measured here (1 thread,
-// with the interface-balancing volume correction): the 3D front leads the experiment by
-// +3.7..+16.2% (worst T = 1.21; the 2D run of the same lattice: -2.3..+8.6%), is up to 9.4%
-// ahead of the 2D one, and the 3D water volume grows by 8.1% (2D: 1.2%). Where the volume
-// comes from (bench/remesh/remesh_volume_audit --dim 3 --cells 5 --dt 2e-3 --steps): +4.1% at
-// the first remesh (the wedges between the column's surface and the wall nodes one lattice
-// step above and ahead of it; this tank starts from nodes only, so no previous mesh corrects
-// it, unlike a prep mesh), then +2.7% and +1.3% at the second and fourth, whose corrections
-// stop at the 0.25 h offset cap; later remeshes ~1e-5, the scheme -0.002..-0.08% a step.
+// TOLERANCES: the bounds below are GUARDS set from what main measures (1 thread, the runs
+// are deterministic), not all of them the acceptance. Measured here: the 3D front leads the
+// experiment by +0.4..+7.2% (worst T = 1.21; the 2D run of the same lattice -2.6..+8.1%), is
+// at most 4.7% ahead of the 2D one, and the 3D water volume changes by at most 2.5% (2D:
+// 2.2%), all of it the scheme's steps (the remeshes after the first change it by ~1e-7 each). Before the remesher handled the lattice's flat slivers and took the column's
+// volume as the first remesh's target (remesh.hpp, "Slivers" and "Volume"): front
+// +3.7..+16.2%, 9.4% ahead of 2D, volume +8.1% (+4.1% at the first remesh, the wedges between
+// the column's surface and the wall nodes one lattice step above and ahead of it, then +2.7%
+// and +1.3% at the second and fourth, whose corrections slivers in the free surface held
+// still: bench/remesh/remesh_volume_audit --dim 3 --cells 5 --end-T 3 --dt 2e-3 --steps).
 // Before node insertion stopped splitting edges from the free surface to dry wall nodes
 // (remesh.cpp, splittable), the front ran ahead through such nodes: +48..51% at T = 0.83-0.85,
 // up to 38% ahead of the 2D run; the front bound fails with that remesher.
@@ -29,9 +29,9 @@
 namespace slidewave::solver::testing {
 namespace {
 
-constexpr double kFront = 0.20;      // target 0.10
-constexpr double kAgainst2d = 0.15;  // target 0.03
-constexpr double kVolume = 0.12;     // target 0.02
+constexpr double kFront = 0.10;      // the target
+constexpr double kAgainst2d = 0.06;  // target 0.03
+constexpr double kVolume = 0.03;     // target 0.02 (the scheme's steps: -2.2% in 2D too)
 
 DamBreakTank ci_tank() {
   DamBreakTank tank;  // a = 0.05715 m, column a x 2a

@@ -234,7 +234,9 @@ bool kept_status(std::int32_t status) { return status == status_fluid || status 
 // sliver with two or more faces on the boundary (towards a dropped or infinite cell) has all
 // four nodes on those faces, so without it the boundary runs through the same nodes, over
 // its other faces, and no node changes between interior and boundary; the volume it takes
-// away is a rounding. Kept, such a sliver lies in the free surface, and the volume
+// away is a rounding. Only slivers of fluid nodes: one with wall nodes lies on the wall, and
+// its other faces would be free surface there, a fluid node on the floor held at zero
+// pressure (measured on rzadkiewicz-3d at h = 10 cm: the sand +9% by 0.52 s, 34 m/s). Kept, such a sliver lies in the free surface, and the volume
 // correction could move none of its nodes without turning it over. Dropping one can expose
 // the next one of a row of slivers in the same plane: passes until none is left.
 template <int Dim>
@@ -249,7 +251,10 @@ void drop_surface_slivers(Triangulation<Dim>& t, const Nodes<Dim>& nodes, Remesh
         const auto nb = c->neighbor(k);
         if (t.is_infinite(nb) || !kept_status(nb->info())) ++exposed;
       }
-      if (exposed < 2 || !is_flat_sliver<Dim>(positions(nodes, cell_nodes<Dim>(c)))) continue;
+      const auto ids = cell_nodes<Dim>(c);
+      if (exposed < 2 || std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
+        continue;
+      if (!is_flat_sliver<Dim>(positions(nodes, ids))) continue;
       c->info() = no_index;
       ++dropped;
     }

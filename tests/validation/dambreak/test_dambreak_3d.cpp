@@ -9,8 +9,8 @@
 //
 // TOLERANCES: the bounds below are GUARDS set from what main measures (1 thread, the runs
 // are deterministic), not all of them the acceptance. Measured here: the 3D front leads the
-// experiment by +0.4..+7.2% (worst T = 1.21; the 2D run of the same lattice -2.6..+8.1%), is
-// at most 4.7% ahead of the 2D one, and the 3D water volume changes by at most 2.5% (2D:
+// experiment by +0.6..+9.0% (worst T = 1.21; the 2D run of the same lattice -2.6..+8.1%), is
+// at most 4.0% ahead of the 2D one, and the 3D water volume changes by at most 2.4% (2D:
 // 2.2%), all of it the scheme's steps (the remeshes after the first change it by ~1e-7 each). Before the remesher handled the lattice's flat slivers and took the column's
 // volume as the first remesh's target (remesh.hpp, "Slivers" and "Volume"): front
 // +3.7..+16.2%, 9.4% ahead of 2D, volume +8.1% (+4.1% at the first remesh, the wedges between

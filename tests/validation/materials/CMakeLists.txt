@@ -43,8 +43,11 @@ lab_case(rzadkiewicz-2d 600)
 # those water nodes off the ramp (five put back, 2.4-8.7 m/s into it), the run differs, and a
 # spurious node sampled at a snapshot is sand. With the side walls no-slip nothing of it:
 # water and sand below 0.84 m/s over the run. The slip nodes at a free surface are the
-# scheme's business (issue 3), not the slide's.
-lab_case(rzadkiewicz-3d 900 --known-failing "slide peak velocity")
+# scheme's business (issue 3), not the slide's. Since the scheme leaves the Delaunay mesh's
+# flat slivers out of its assembly and the remesher drops those in the free surface
+# (solver/remesh/remesh.hpp, "Slivers"), the sand peak is 1.94 m/s (within [1, 3]): asserted;
+# sand drift 0.37%, water 1.1%.
+lab_case(rzadkiewicz-3d 900)
 
 # Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the
 # volumes: the subaqueous runout and duration against Eq. 12 and the P3 crest (0.162 m against

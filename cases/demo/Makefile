@@ -1,11 +1,10 @@
 # `make demo` (top level) runs this with SLIDEWAVE=<the built executable>: the demo pipeline.
 #
-#   make            = make lab: the 2D dam break of Martin & Moyce (1952), prep -> run -> post,
-#                   here (build/, run/, out/, logs/ with each stage's time and memory)
-#   make vajont     the Vajont case at demo resolution (60 m, dt 0.25 s, 2 threads): prep ->
-#                   run -> post -> the table of ours against the paper (cases/vajont, RES=demo).
-#                   It now finishes (11 min on the loaded machine, one thread) and shows the
-#                   event, but does not keep the water's volume yet (README.md): not the default.
+#   make            = make vajont: the Vajont case at demo resolution (60 m, dt 0.25 s, 2 threads):
+#                   prep -> run -> post -> the table of ours against the paper (cases/vajont,
+#                   RES=demo); about 6 min on this project's 2-core machine (README.md)
+#   make lab        the 2D dam break of Martin & Moyce (1952), prep -> run -> post, here
+#                   (build/, run/, out/, logs/ with each stage's time and memory): 8 s
 #   make check      only `slidewave validate` of the lab case file
 #
 # Times on this project's 2-core machine: README.md.
@@ -15,7 +14,7 @@ SLIDEWAVE_FLAGS ?= --progress=never --overwrite
 TIME := /usr/bin/time -v -o
 
 .PHONY: all vajont lab check clean
-all: lab
+all: vajont
 
 vajont:
 	@$(MAKE) --no-print-directory -C ../vajont RES=demo SLIDEWAVE=$(SLIDEWAVE) PYTHON=$(PYTHON) \

@@ -12,6 +12,49 @@
 namespace slidewave::solver::linalg {
 namespace {
 
+// Preconditioned conjugate gradients on A from the initial guess in x, to
+// `tolerance` ||rhs|| in at most `max_iterations`; `precondition(r, z)` sets z = M^-1 r.
+// Own loop rather than Eigen's CG, for preconditioners outside Eigen's concept (a kept
+// CHOLMOD factor, the AMG V-cycle, which Eigen would make copy the matrix). The dot
+// products are Eigen's (serial, so results do not depend on the thread count); the
+// matrix-vector products run on all OpenMP threads (row-major storage).
+template <typename Precondition>
+SolveStats preconditioned_cg(const SparseMatrix& A, const Vector& rhs, Vector& x, double tolerance, int max_iterations,
+                             Precondition&& precondition) {
+  SolveStats stats;
+  stats.iterations = 0;
+  if (x.size() != rhs.size()) x.setZero(rhs.size());
+  const double rhs_norm = rhs.norm();
+  if (!(rhs_norm > 0.0)) {
+    x.setZero();
+    return stats;
+  }
+  const double target = tolerance * rhs_norm;
+  Vector r = rhs - A * x, z(rhs.size()), Ap(rhs.size());
+  double r_norm = r.norm();
+  precondition(r, z);
+  Vector p = z;
+  double rz = r.dot(z);
+  while (r_norm > target && stats.iterations < max_iterations) {
+    Ap.noalias() = A * p;
+    const double pAp = p.dot(Ap);
+    if (!(pAp > 0.0)) break;  // not SPD, or breakdown: reported as a failure below
+    const double alpha = rz / pAp;
+    x += alpha * p;
+    r -= alpha * Ap;
+    r_norm = r.norm();
+    ++stats.iterations;
+    if (r_norm <= target) break;
+    precondition(r, z);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  stats.relative_residual = r_norm / rhs_norm;
+  stats.success = r_norm <= target && x.allFinite();
+  return stats;
+}
+
 // Conjugate gradients on the full symmetric matrix (Lower|Upper lets Eigen run the
 // matrix-vector product on all OpenMP threads for row-major storage).
 template <typename Preconditioner>
@@ -83,7 +126,7 @@ class Cholmod final : public LinearSolver {
     }
     int stale_iterations = 0;
     if (reusing() && stale()) {
-      stats = preconditioned_cg(rhs, solution);
+      stats = cg_on_stale_factor(rhs, solution);
       if (stats.success) {
         refresh_ = stats.iterations > refresh_iterations;
         return stats;
@@ -121,43 +164,10 @@ class Cholmod final : public LinearSolver {
   bool stale() const {
     return !std::equal(matrix_->valuePtr(), matrix_->valuePtr() + matrix_->nonZeros(), copy_.valuePtr());
   }
-  // CG from the initial guess in `x`, preconditioned by the factor; dot products serial
-  // (results independent of the thread count), products on all threads (row-major).
-  SolveStats preconditioned_cg(const Vector& rhs, Vector& x) const {
-    SolveStats stats;
-    stats.iterations = 0;
-    const SparseMatrix& A = *matrix_;
-    if (x.size() != rhs.size()) x.setZero(rhs.size());
-    const double rhs_norm = rhs.norm();
-    if (!(rhs_norm > 0.0)) {
-      x.setZero();
-      return stats;
-    }
-    const double target = settings_.tolerance * rhs_norm;
-    Vector r = rhs - A * x;
-    double r_norm = r.norm();
-    Vector z(rhs.size());
-    with_caller_thread_limit([&] { z = solver_.solve(r); });
-    Vector p = z, Ap(rhs.size());
-    double rz = r.dot(z);
-    while (r_norm > target && stats.iterations < stale_iteration_limit) {
-      Ap.noalias() = A * p;
-      const double pAp = p.dot(Ap);
-      if (!(pAp > 0.0)) break;
-      const double alpha = rz / pAp;
-      x += alpha * p;
-      r -= alpha * Ap;
-      r_norm = r.norm();
-      ++stats.iterations;
-      if (r_norm <= target) break;
-      with_caller_thread_limit([&] { z = solver_.solve(r); });
-      const double rz_next = r.dot(z);
-      p = z + (rz_next / rz) * p;
-      rz = rz_next;
-    }
-    stats.relative_residual = r_norm / rhs_norm;
-    stats.success = r_norm <= target && x.allFinite();
-    return stats;
+  // CG from the initial guess in `x`, preconditioned by the factor.
+  SolveStats cg_on_stale_factor(const Vector& rhs, Vector& x) const {
+    return preconditioned_cg(*matrix_, rhs, x, settings_.tolerance, stale_iteration_limit,
+                             [&](const Vector& r, Vector& z) { with_caller_thread_limit([&] { z = solver_.solve(r); }); });
   }
 
   SolverSettings settings_;
@@ -169,10 +179,8 @@ class Cholmod final : public LinearSolver {
   Eigen::CholmodSupernodalLLT<ColumnMajor, Eigen::Upper> solver_;
 };
 
-// Preconditioned conjugate gradients with an AMG V-cycle. Own loop rather than Eigen's CG:
-// Eigen's preconditioner concept copies the matrix at factorize(), and the AMG needs the
-// block size. The dot products are Eigen's (serial, so the results do not depend on the
-// thread count); the matrix-vector products run on all OpenMP threads (row-major storage).
+// Preconditioned conjugate gradients with an AMG V-cycle (preconditioned_cg above: Eigen's
+// preconditioner concept copies the matrix at factorize(), and the AMG needs the block size).
 class AmgCg final : public LinearSolver {
  public:
   explicit AmgCg(const SolverSettings& settings) : settings_(settings) {
@@ -189,38 +197,8 @@ class AmgCg final : public LinearSolver {
     }
   }
   SolveStats solve(const Vector& rhs, Vector& x) override {
-    SolveStats stats;
-    const SparseMatrix& A = *matrix_;
-    if (x.size() != rhs.size()) x.setZero(rhs.size());
-    const double rhs_norm = rhs.norm();
-    if (!(rhs_norm > 0.0)) {
-      x.setZero();
-      return stats;
-    }
-    Vector r = rhs - A * x, z(rhs.size()), p, Ap(rhs.size());
-    const double target = settings_.tolerance * rhs_norm;
-    double r_norm = r.norm();
-    amg_.apply(r, z);
-    p = z;
-    double rz = r.dot(z);
-    while (r_norm > target && stats.iterations < settings_.max_iterations) {
-      Ap.noalias() = A * p;
-      const double pAp = p.dot(Ap);
-      if (!(pAp > 0.0)) break;  // not SPD, or breakdown: reported as a failure below
-      const double alpha = rz / pAp;
-      x += alpha * p;
-      r -= alpha * Ap;
-      r_norm = r.norm();
-      ++stats.iterations;
-      if (r_norm <= target) break;
-      amg_.apply(r, z);
-      const double rz_next = r.dot(z);
-      p = z + (rz_next / rz) * p;
-      rz = rz_next;
-    }
-    stats.relative_residual = r_norm / rhs_norm;
-    stats.success = r_norm <= target && x.allFinite();
-    return stats;
+    return preconditioned_cg(*matrix_, rhs, x, settings_.tolerance, settings_.max_iterations,
+                             [&](const Vector& r, Vector& z) { amg_.apply(r, z); });
   }
   std::string name() const override { return "cg_amg"; }
 

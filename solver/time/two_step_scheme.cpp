@@ -18,8 +18,9 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// How a node's velocity is constrained (see the header: projection P).
-enum class Constraint : std::uint8_t { free, fixed, normal };
+// How a node's velocity is constrained (see the header: projection P). `slaved`: a free-slip
+// node of a lid, whose velocity is prescribed from the fluid around it (set_mesh).
+enum class Constraint : std::uint8_t { free, fixed, normal, slaved };
 
 }  // namespace
 
@@ -33,6 +34,9 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<std::array<std::int32_t, npe>> local;  // elements in active numbering
   std::vector<std::uint8_t> on_basal;                // element touches a `basal` rigid node
   std::vector<Constraint> constraint;                // per node
+  // Slaved slip nodes and, for each, the fluid nodes of its elements (CSR).
+  std::vector<std::int32_t> slaved_nodes, slaved_offsets, slaved_fluid;
+  std::vector<std::uint8_t> open_face;  // per boundary face: gets the free-surface condition
   linalg::AssemblyPattern<npe> momentum_pattern, pressure_pattern;
   linalg::SparseMatrix K, H;
   std::unique_ptr<linalg::LinearSolver> momentum_solver, pressure_solver;
@@ -56,6 +60,70 @@ TwoStepScheme<Dim>::TwoStepScheme(MaterialTable materials, SchemeSettings<Dim> s
 
 template <int Dim>
 TwoStepScheme<Dim>::~TwoStepScheme() = default;
+
+// A boundary face of free-slip nodes only, two of them on facing walls (normals opposed):
+// it spans the channel between two side walls, so it is no wall face but a lid over the
+// fluid, in the air. The alpha shape keeps such lids where a channel is about two elements
+// wide and the surface drops below the walls' nodes at the still-water line (rzadkiewicz-3d
+// at h = 10 cm: the flume is 2 h wide). Taken for a wall, the lid closed the water, which
+// then went into tension under it as it dropped (-1.3 to -1.9 kPa at the lid's nodes, the
+// nodes below it not on the free surface); so it gets the free-surface condition.
+template <int Dim>
+static bool spans_facing_walls(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim>& face) {
+  for (auto node : face)
+    if (nodes.kind[static_cast<std::size_t>(node)] != NodeKind::rigid_slip) return false;
+  for (int a = 0; a < Dim; ++a)
+    for (int b = a + 1; b < Dim; ++b)
+      if (dot(nodes.normal[static_cast<std::size_t>(face[a])], nodes.normal[static_cast<std::size_t>(face[b])]) < -0.5)
+        return true;
+  return false;
+}
+
+// Free-slip nodes of a lid: solved from their own momentum they ran away along the walls,
+// their mass the lumped share of thin elements of wall nodes and one or two fluid nodes, with
+// nothing to hold them (rzadkiewicz-3d at h = 10 cm: 18 m/s tangential by 0.46 s, the water
+// next to them dragged to 20 m/s). The velocity of a free-slip wall is the fluid's at the
+// wall: such a node is prescribed (like a no-slip node) the tangential part of the mean
+// velocity of the fluid nodes of its elements at the step start (prescribe_slaved_velocities).
+// Not every slip node at a free surface: prescribed from the previous step, a node at the
+// wall of a yield-stress material at rest keeps it moving (the lag feeds the viscous drag
+// back): bingham-slump's height at the wall fell from 0.039 to 0.028 m when they all were.
+template <int Dim, typename Workspace>
+static void slave_lid_nodes(const ParticleMesh<Dim>& mesh, Workspace& w) {
+  const auto& nodes = mesh.nodes;
+  w.slaved_nodes.clear();
+  w.slaved_offsets.assign(1, 0);
+  w.slaved_fluid.clear();
+  w.open_face.assign(mesh.boundary.free_surface.begin(), mesh.boundary.free_surface.end());
+  const bool surface_known = nodes.free_surface.size() == nodes.size() && mesh.boundary.size() > 0;
+  if (!surface_known) return;
+  std::vector<char> on_lid(nodes.size(), 0);
+  for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
+    const auto& face = mesh.boundary.nodes[f];
+    if (!spans_facing_walls<Dim>(nodes, face)) continue;
+    w.open_face[f] = 1;
+    for (auto node : face) on_lid[static_cast<std::size_t>(node)] = 1;
+  }
+  std::vector<std::vector<std::int32_t>> fluid_around(nodes.size());
+  for (const auto& element : mesh.elements.nodes) {
+    for (auto node : element) {
+      const auto i = static_cast<std::size_t>(node);
+      if (!on_lid[i]) continue;
+      for (auto other : element)
+        if (nodes.kind[static_cast<std::size_t>(other)] == NodeKind::fluid) fluid_around[i].push_back(other);
+    }
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (!on_lid[i] || fluid_around[i].empty()) continue;
+    auto& around = fluid_around[i];
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    w.constraint[i] = Constraint::slaved;
+    w.slaved_nodes.push_back(static_cast<std::int32_t>(i));
+    w.slaved_fluid.insert(w.slaved_fluid.end(), around.begin(), around.end());
+    w.slaved_offsets.push_back(static_cast<std::int32_t>(w.slaved_fluid.size()));
+  }
+}
 
 template <int Dim>
 void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
@@ -99,6 +167,7 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
     if (nodes.kind[i] == NodeKind::rigid_noslip) w.constraint[i] = Constraint::fixed;
     if (nodes.kind[i] == NodeKind::rigid_slip) w.constraint[i] = Constraint::normal;
   }
+  slave_lid_nodes(mesh, w);
 
   const int n_active = static_cast<int>(w.active_nodes.size());
   w.momentum_pattern.build(n_active, Dim, w.local);
@@ -164,7 +233,7 @@ static fem::Tensor<Dim> projector(Constraint c, const Vec<Dim>& normal) {
   fem::Tensor<Dim> P{};
   for (int i = 0; i < Dim; ++i)
     for (int j = 0; j < Dim; ++j) {
-      if (c == Constraint::free) P[i][j] = i == j ? 1.0 : 0.0;
+      if (c == Constraint::free) P[i][j] = i == j ? 1.0 : 0.0;  // slaved: prescribed, P = 0
       else if (c == Constraint::normal) P[i][j] = (i == j ? 1.0 : 0.0) - normal[i] * normal[j];
       else P[i][j] = 0.0;
     }
@@ -308,7 +377,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
 // corner of the dam break). So slip nodes give only their normal velocity.
 template <int Dim>
 static Vec<Dim> continuity_velocity(const Nodes<Dim>& nodes, Constraint constraint, std::size_t node) {
-  if (constraint != Constraint::normal) return nodes.v[node];
+  if (constraint != Constraint::normal && constraint != Constraint::slaved) return nodes.v[node];
   const auto& n = nodes.normal[node];
   double normal_speed = 0.0;
   for (int d = 0; d < Dim; ++d) normal_speed += nodes.v[node][d] * n[d];
@@ -373,7 +442,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
   double* values = w.H.valuePtr();
   const double theta = settings_.theta;
   for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
-    if (!mesh.boundary.free_surface[f]) continue;
+    if (!w.open_face[f]) continue;
     const int e = mesh.boundary.element[f];
     if (w.element_volume[e] <= 0.0) continue;
     const auto& face_nodes = mesh.boundary.nodes[f];
@@ -466,6 +535,25 @@ linalg::Vector TwoStepScheme<Dim>::accelerate(const linalg::Vector& v, const lin
   return result;
 }
 
+// Slaved slip nodes (slave_lid_nodes): their normal velocity as it was, their
+// tangential velocity the mean of the fluid nodes of their elements at the step start, so
+// it never exceeds the fluid's around them.
+template <int Dim>
+void TwoStepScheme<Dim>::prescribe_slaved_velocities(ParticleMesh<Dim>& mesh) const {
+  const auto& w = *work_;
+  auto& nodes = mesh.nodes;
+  for (std::size_t s = 0; s < w.slaved_nodes.size(); ++s) {
+    const auto node = static_cast<std::size_t>(w.slaved_nodes[s]);
+    const auto begin = static_cast<std::size_t>(w.slaved_offsets[s]), end = static_cast<std::size_t>(w.slaved_offsets[s + 1]);
+    Vec<Dim> mean{};
+    for (std::size_t k = begin; k < end; ++k)
+      for (int d = 0; d < Dim; ++d) mean[d] += nodes.v_old[static_cast<std::size_t>(w.slaved_fluid[k])][d] / static_cast<double>(end - begin);
+    const auto& n = nodes.normal[node];
+    const double own_normal = dot(nodes.v_old[node], n), mean_normal = dot(mean, n);
+    for (int d = 0; d < Dim; ++d) nodes.v[node][d] = mean[d] + (own_normal - mean_normal) * n[d];
+  }
+}
+
 template <int Dim>
 StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt) {
   auto& w = *work_;
@@ -481,6 +569,7 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     nodes.v[i] = nodes.v_old[i];
     nodes.p[i] = nodes.p_old[i];
   }
+  prescribe_slaved_velocities(mesh);
   update_positions(mesh, dt);
 
   // Scales for the relative errors when the fluid is (nearly) at rest: the velocity

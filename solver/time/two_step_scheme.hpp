@@ -16,6 +16,9 @@
 // free-slip nodes keep the normal component (nodes.normal) and slide freely along the
 // wall. Both are imposed by projection, which keeps K symmetric positive definite:
 //   K~ = P K_stiffness P + (m/(theta dt)) I,  R~ = P R,  P = 0 (no-slip) or I - n n^T (slip).
+// A boundary face of free-slip nodes spanning two facing walls is a lid over the fluid, not
+// a wall: it gets the free-surface condition, and its nodes are prescribed the tangential
+// mean velocity of the fluid nodes of their elements (two_step_scheme.cpp).
 // Rigid nodes do not move (walls are fixed in this version).
 #pragma once
 
@@ -140,6 +143,7 @@ class TwoStepScheme {
   bool assemble_pressure(const ParticleMesh<Dim>& mesh, double dt);
   void update_positions(ParticleMesh<Dim>& mesh, double dt) const;
   void mark_excluded_slivers(const ParticleMesh<Dim>& mesh);
+  void prescribe_slaved_velocities(ParticleMesh<Dim>& mesh) const;
   linalg::Vector accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration);
 
   MaterialTable materials_;

@@ -47,6 +47,9 @@ lab_case(rzadkiewicz-2d 600)
 # flat slivers out of its assembly and the remesher drops those in the free surface
 # (solver/remesh/remesh.hpp, "Slivers"), the sand peak is 1.94 m/s (within [1, 3]): asserted;
 # sand drift 0.37%, water 1.1%.
+# The lids of slip wall nodes across the flume left above the dropping surface are free
+# surface since, their nodes prescribed the fluid's velocity (solver/time/two_step_scheme.cpp,
+# cases/rzadkiewicz-3d/README.md).
 lab_case(rzadkiewicz-3d 900)
 
 # Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the

@@ -49,7 +49,7 @@ lab_case(rzadkiewicz-2d 600)
 # sand drift 0.37%, water 1.1%.
 # The lids of slip wall nodes across the flume left above the dropping surface are free
 # surface since, their nodes prescribed the fluid's velocity (solver/time/two_step_scheme.cpp,
-# cases/rzadkiewicz-3d/README.md).
+# cases/rzadkiewicz-3d/README.md): sand peak 1.52 m/s, water 1.22 (was 9.5), sand drift 1.96%.
 lab_case(rzadkiewicz-3d 900)
 
 # Fritz at h = 4 cm (2.5 min under load: the longest of these). Known failing besides the

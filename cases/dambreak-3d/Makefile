@@ -9,7 +9,6 @@ RES ?= demo
 # a = 0.05715 m: h = a/6 and a/10 (dambreak_3d.geo).
 VARIANT_demo := mesh.size=0.009525
 VARIANT_medium :=
-NOT_RUN_medium := h = a/10 (8700 nodes): not run with this engine; the demo (3000 nodes) took 860 s CPU and 1762 steps for 0.2 s
 INPUTS := dambreak_3d.geo
 VALIDATE := validate.py
 

@@ -1,4 +1,5 @@
 #include "solver/remesh/remesh.hpp"
+#include "column_meshes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -478,16 +479,6 @@ Spreading spread_column(bool conserve, bool two_materials, bool vote_only = fals
   const double h = 0.05, height = n * h;
   ParticleMesh<Dim> mesh;
   mesh.material_names = {"water", "slide"};
-  auto add = [&](const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, std::int32_t material) {
-    solver::NodeValues<Dim> node;
-    node.x = x;
-    node.normal = normal;
-    node.kind = kind;
-    node.group = kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall;
-    node.material = material;
-    node.h = h;
-    mesh.nodes.push_back(node);
-  };
   // Lattice points i h, i in [0, 4n] horizontally and [0, n + 2] vertically.
   std::array<int, Dim> i{};
   while (true) {
@@ -504,11 +495,11 @@ Spreading spread_column(bool conserve, bool two_materials, bool vote_only = fals
     if (k == 0) {
       normal = {};
       normal[Dim - 1] = -1;
-      add(x, NodeKind::rigid_noslip, normal, -1);  // the floor, up to 4n
+      solver::testing::add_node<Dim>(mesh, x, NodeKind::rigid_noslip, normal, h, -1);  // the floor, up to 4n
     } else if (on_wall && !beyond) {
-      add(x, NodeKind::rigid_noslip, normal, -1);  // the walls, up to n + 2
+      solver::testing::add_node<Dim>(mesh, x, NodeKind::rigid_noslip, normal, h, -1);  // the walls, up to n + 2
     } else if (inside) {
-      add(x, NodeKind::fluid, {}, two_materials && i[0] <= n / 2 ? 1 : 0);
+      solver::testing::add_node<Dim>(mesh, x, NodeKind::fluid, {}, h, two_materials && i[0] <= n / 2 ? 1 : 0);
     }
     int d = 0;
     while (d < Dim && ++i[d] > (d == Dim - 1 ? n + 2 : 4 * n)) i[d++] = 0;

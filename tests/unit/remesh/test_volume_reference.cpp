@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "solver/mesh/measures.hpp"
+#include "column_meshes.hpp"
 
 namespace slidewave {
 namespace {
@@ -29,23 +30,13 @@ using solver::Vec;
 ParticleMesh<2> column_with_block(int n, double h) {
   ParticleMesh<2> mesh;
   mesh.material_names = {"water", "slide"};
-  auto add = [&](Vec<2> x, NodeKind kind, Vec<2> normal, std::int32_t material) {
-    solver::NodeValues<2> node;
-    node.x = x;
-    node.normal = normal;
-    node.kind = kind;
-    node.group = kind == NodeKind::fluid ? solver::BoundaryGroup::none : solver::BoundaryGroup::wall;
-    node.material = material;
-    node.h = h;
-    mesh.nodes.push_back(node);
-  };
   for (int i = 0; i <= 2 * n; ++i)
     for (int k = 0; k <= n + 2; ++k) {
       const Vec<2> x{i * h, k * h};
-      if (k == 0) add(x, NodeKind::rigid_noslip, {0.0, -1.0}, -1);
-      else if (i == 0) add(x, NodeKind::rigid_noslip, {-1.0, 0.0}, -1);
-      else if (i == 2 * n) add(x, NodeKind::rigid_noslip, {1.0, 0.0}, -1);
-      else if (k <= n) add(x, NodeKind::fluid, {}, i <= n / 2 ? 1 : 0);
+      if (k == 0) solver::testing::add_node<2>(mesh, x, NodeKind::rigid_noslip, {0.0, -1.0}, h, -1);
+      else if (i == 0) solver::testing::add_node<2>(mesh, x, NodeKind::rigid_noslip, {-1.0, 0.0}, h, -1);
+      else if (i == 2 * n) solver::testing::add_node<2>(mesh, x, NodeKind::rigid_noslip, {1.0, 0.0}, h, -1);
+      else if (k <= n) solver::testing::add_node<2>(mesh, x, NodeKind::fluid, {}, h, i <= n / 2 ? 1 : 0);
     }
   return mesh;
 }

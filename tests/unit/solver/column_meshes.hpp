@@ -12,6 +12,7 @@
 #include "solver/time/pfem_simulation.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace slidewave::solver::testing {
 
@@ -37,15 +38,17 @@ inline MaterialTable water_table() {
   return table;
 }
 
+// A node of a test mesh; `material` defaults to water (0) for fluid nodes, none for walls.
 template <int Dim>
-void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, double h) {
+void add_node(ParticleMesh<Dim>& mesh, const Vec<Dim>& x, NodeKind kind, const Vec<Dim>& normal, double h,
+              std::optional<std::int32_t> material = std::nullopt) {
   NodeValues<Dim> node;
   node.x = x;
   node.normal = normal;
   node.kind = kind;
   node.group = kind == NodeKind::fluid ? BoundaryGroup::none
                                        : (kind == NodeKind::rigid_slip ? BoundaryGroup::slip : BoundaryGroup::wall);
-  node.material = kind == NodeKind::fluid ? 0 : -1;
+  node.material = material.value_or(kind == NodeKind::fluid ? 0 : -1);
   node.h = h;
   mesh.nodes.push_back(node);
 }

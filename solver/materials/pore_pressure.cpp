@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 
 namespace slidewave::solver {
 namespace {
@@ -45,7 +44,7 @@ bool has_pore_fluid(const MaterialTable& table) {
 
 template <int Dim>
 void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, const Vec<Dim>& gravity,
-                    std::vector<double>& out) {
+                    PorePressureWorkspace<Dim>& work, std::vector<double>& out) {
   const auto& nodes = mesh.nodes;
   const auto& elements = mesh.elements;
   out.assign(elements.size(), 0.0);
@@ -61,7 +60,8 @@ void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, c
   };
 
   // The slide's interface with its pore fluid: slide nodes of elements holding a fluid node.
-  std::vector<std::uint8_t> wet(nodes.size(), 0);
+  auto& wet = work.wet;
+  wet.assign(nodes.size(), 0);
   for (const auto& element : elements.nodes)
     for (auto a : element) {
       const int fluid = pore_fluid_of(fluid_material(a));
@@ -77,7 +77,7 @@ void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, c
   Vec<Dim> up;
   for (int i = 0; i < Dim; ++i) up[i] = -gravity[i] / g;
   const auto across = horizontal_basis<Dim>(up);
-  using Key = std::array<long, Dim - 1>;
+  using Key = typename PorePressureWorkspace<Dim>::Cell;
   auto key_of = [&](const std::array<double, Dim - 1>& q) {
     Key k;
     for (int d = 0; d < Dim - 1; ++d) k[d] = static_cast<long>(std::floor(q[d] / cell));
@@ -88,9 +88,12 @@ void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, c
     for (int d = 0; d < Dim - 1; ++d) q[d] = dot<Dim>(x, across[d]);
     return q;
   };
-  std::map<Key, std::vector<std::int32_t>> columns;  // node order within a cell: deterministic ties
+  auto& columns = work.columns;
+  columns.clear();
   for (std::size_t i = 0; i < nodes.size(); ++i)
-    if (wet[i]) columns[key_of(horizontal(nodes.x[i]))].push_back(static_cast<std::int32_t>(i));
+    if (wet[i]) columns.emplace_back(key_of(horizontal(nodes.x[i])), static_cast<std::int32_t>(i));
+  std::sort(columns.begin(), columns.end());
+  const auto cell_less = [](const auto& entry, const Key& key) { return entry.first < key; };
 
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const int material = elements.material[e];
@@ -106,9 +109,9 @@ void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, c
     double z_best = 0.0;
     Key k = k_c;
     auto visit = [&] {
-      const auto it = columns.find(k);
-      if (it == columns.end()) return;
-      for (auto node : it->second) {
+      for (auto it = std::lower_bound(columns.begin(), columns.end(), k, cell_less);
+           it != columns.end() && it->first == k; ++it) {
+        const auto node = it->second;
         const auto i = static_cast<std::size_t>(node);
         if (nodes.material[i] != material) continue;
         const auto q = horizontal(nodes.x[i]);
@@ -131,7 +134,9 @@ void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, c
   }
 }
 
-template void pore_pressures<2>(const ParticleMesh<2>&, const MaterialTable&, const Vec<2>&, std::vector<double>&);
-template void pore_pressures<3>(const ParticleMesh<3>&, const MaterialTable&, const Vec<3>&, std::vector<double>&);
+template void pore_pressures<2>(const ParticleMesh<2>&, const MaterialTable&, const Vec<2>&, PorePressureWorkspace<2>&,
+                                 std::vector<double>&);
+template void pore_pressures<3>(const ParticleMesh<3>&, const MaterialTable&, const Vec<3>&, PorePressureWorkspace<3>&,
+                                 std::vector<double>&);
 
 }  // namespace slidewave::solver

@@ -31,15 +31,41 @@
 #include "solver/materials/material.hpp"
 #include "solver/mesh/particle_mesh.hpp"
 
+#include <array>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace slidewave::solver {
+
+// What pore_pressures builds on every call, kept by the caller between calls so that a
+// momentum assembly reuses its storage instead of allocating a column index each time.
+template <int Dim>
+struct PorePressureWorkspace {
+  using Cell = std::array<long, Dim - 1>;  // a column's cell in the horizontal plane
+  std::vector<std::uint8_t> wet;           // per node: on the slide's interface with its pore fluid
+  // (cell, node) of the wet nodes, sorted: the nodes of a cell in node order (deterministic ties).
+  std::vector<std::pair<Cell, std::int32_t>> columns;
+
+  void release() {
+    std::vector<std::uint8_t>().swap(wet);
+    std::vector<std::pair<Cell, std::int32_t>>().swap(columns);
+  }
+};
 
 // p_w of every element (0 for elements of materials without a pore fluid), from the nodal
 // pressures of the mesh: out has mesh.elements.size() entries.
 template <int Dim>
 void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, const Vec<Dim>& gravity,
-                    std::vector<double>& out);
+                    PorePressureWorkspace<Dim>& work, std::vector<double>& out);
+
+// The same with a workspace of its own (one-off callers: tests, tools).
+template <int Dim>
+void pore_pressures(const ParticleMesh<Dim>& mesh, const MaterialTable& table, const Vec<Dim>& gravity,
+                    std::vector<double>& out) {
+  PorePressureWorkspace<Dim> work;
+  pore_pressures<Dim>(mesh, table, gravity, work, out);
+}
 
 // Whether any material of the table has a pore fluid (the estimate is skipped otherwise).
 bool has_pore_fluid(const MaterialTable& table);

@@ -36,6 +36,7 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<std::array<std::int32_t, npe>> local;  // elements in active numbering
   std::vector<std::uint8_t> on_basal;                // element touches a `basal` rigid node
   std::vector<double> pore_pressure;                 // p_w of each element (materials/pore_pressure.hpp)
+  PorePressureWorkspace<Dim> pore_work;              // its column index, reused between assemblies
   std::vector<Constraint> constraint;                // per node
   // Slaved slip nodes and, for each, the fluid nodes of its elements (CSR).
   std::vector<std::int32_t> slaved_nodes, slaved_offsets, slaved_fluid;
@@ -233,6 +234,7 @@ void TwoStepScheme<Dim>::release_mesh_storage() {
   free_vector(w.local);
   free_vector(w.on_basal);
   free_vector(w.pore_pressure);
+  w.pore_work.release();
   w.momentum_pattern = {};
   w.pressure_pattern = {};
   linalg::SparseMatrix().swap(w.K);
@@ -452,7 +454,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
   const int range = momentum_element_range(ne);
   // The pore fluid's pressure over each element of a submerged permeable slide, from the
   // pressures of the previous solve (those of the yield stress below).
-  if (has_pore_fluid(materials_)) pore_pressures<Dim>(mesh, materials_, settings_.gravity, w.pore_pressure);
+  if (has_pore_fluid(materials_)) pore_pressures<Dim>(mesh, materials_, settings_.gravity, w.pore_work, w.pore_pressure);
   for (int first = 0; first == 0 || first < ne; first += range) {
     const int last = std::min(ne, first + range);
 #pragma omp parallel for schedule(static) reduction(&& : all_ok)

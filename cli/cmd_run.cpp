@@ -321,8 +321,12 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   }
 
   std::optional<postproc::Georef> georef;
-  if (config.terrain && fs::exists(config.case_dir / "build" / "georef.json"))
-    georef = postproc::read_georef(config.case_dir / "build" / "georef.json");
+  const fs::path georef_path = config.case_dir / "build" / "georef.json";
+  if (config.terrain && fs::exists(georef_path)) {
+    georef = postproc::read_georef(georef_path);
+    if (auto problems = postproc::check_prep_matches_case(config, *georef, georef_path); !problems.empty())
+      throw formats::InputError(std::move(problems));
+  }
   const auto monitor_spec = postproc::make_monitor_spec(config, material_names, georef, Dim);
 
   const fs::path checkpoint_path = run_dir / "checkpoint.h5";

@@ -48,7 +48,9 @@ std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOpti
   const bool maps = fs::exists(paths.envelopes);
   if (maps && !georef)
     throw InputError(Diagnostic{paths.georef, 0, "", "missing: the maps need the georeference of `slidewave prep`"});
-  std::vector<Diagnostic> problems = check_monitor_inputs(config, georef);
+  std::vector<Diagnostic> problems;
+  if (georef) problems = check_prep_matches_case(config, *georef, paths.georef);
+  for (auto& p : check_monitor_inputs(config, georef)) problems.push_back(std::move(p));
   const std::string crs = georef ? georef->crs_wkt : std::string();
   const auto resolved = resolve_sections(config, crs, problems);
   if (!problems.empty()) throw InputError(problems);

@@ -12,19 +12,19 @@
 
 namespace slidewave::postproc {
 
-RasterSampler::RasterSampler(const std::filesystem::path& path) {
+RasterSampler::RasterSampler(const std::filesystem::path& path, const std::string& key) {
   GDALAllRegister();
   DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  if (!ds) throw formats::InputError(formats::Diagnostic{path, 0, "", "GDAL cannot open this raster"});
+  if (!ds) throw formats::InputError(formats::Diagnostic{path, 0, key, "GDAL cannot open this raster"});
   nx_ = ds->GetRasterXSize();
   ny_ = ds->GetRasterYSize();
   if (ds->GetGeoTransform(gt_.data()) != CE_None || gt_[2] != 0.0 || gt_[4] != 0.0)
-    throw formats::InputError(formats::Diagnostic{path, 0, "", "needs a north-up geotransform"});
+    throw formats::InputError(formats::Diagnostic{path, 0, key, "needs a north-up geotransform"});
   if (const char* wkt = ds->GetProjectionRef()) wkt_ = wkt;
   GDALRasterBand* band = ds->GetRasterBand(1);
   values_.resize(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
   if (band->RasterIO(GF_Read, 0, 0, nx_, ny_, values_.data(), nx_, ny_, GDT_Float64, 0, 0) != CE_None)
-    throw formats::InputError(formats::Diagnostic{path, 0, "", "cannot read band 1"});
+    throw formats::InputError(formats::Diagnostic{path, 0, key, "cannot read band 1"});
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
   if (has_nodata)

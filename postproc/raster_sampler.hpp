@@ -12,8 +12,9 @@ namespace slidewave::postproc {
 
 class RasterSampler {
  public:
-  // Reads band 1 of `path`; throws formats::InputError naming the file when GDAL cannot.
-  explicit RasterSampler(const std::filesystem::path& path);
+  // Reads band 1 of `path`; throws formats::InputError naming the file (and `key`, the case
+  // key that gave the path, when given) when GDAL cannot.
+  explicit RasterSampler(const std::filesystem::path& path, const std::string& key = "");
 
   double at(double x, double y) const;  // bilinear; NaN outside or next to nodata
   const std::array<double, 6>& geotransform() const { return gt_; }

@@ -17,13 +17,26 @@ using formats::Diagnostic;
 
 namespace {
 
-// The area the run covers in CRS units: the AOI, or the DEM extent without one.
-std::array<double, 4> domain_of(const formats::CaseConfig& config, const formats::Georef& georef) {
-  const auto& gt = georef.dem_grid.geotransform;
-  std::array<double, 4> dem{gt[0], gt[3] + georef.dem_grid.rows * gt[5], gt[0] + georef.dem_grid.columns * gt[1], gt[3]};
-  std::array<double, 4> aoi = config.terrain ? config.terrain->aoi : georef.aoi;
+using Box = std::array<double, 4>;  // xmin, ymin, xmax, ymax in CRS units
+
+// [xmin, ymin, xmax, ymax] of a north-up grid.
+Box extent_of(const std::array<double, 6>& gt, int columns, int rows) {
+  return {gt[0], gt[3] + rows * gt[5], gt[0] + columns * gt[1], gt[3]};
+}
+
+// The area the run covers: the AOI clipped to the DEM, or the DEM without an AOI.
+Box domain_in(const Box& aoi, const Box& dem) {
   if (aoi[2] <= aoi[0] || aoi[3] <= aoi[1]) return dem;
   return {std::max(aoi[0], dem[0]), std::max(aoi[1], dem[1]), std::min(aoi[2], dem[2]), std::min(aoi[3], dem[3])};
+}
+
+Box domain_of(const formats::CaseConfig& config, const formats::Georef& georef) {
+  const auto& grid = georef.dem_grid;
+  return domain_in(config.terrain ? config.terrain->aoi : georef.aoi, extent_of(grid.geotransform, grid.columns, grid.rows));
+}
+
+std::string box_text(const Box& box) {
+  return fmt::format("[{:.2f}, {:.2f}, {:.2f}, {:.2f}]", box[0], box[1], box[2], box[3]);
 }
 
 bool inside(const std::array<double, 4>& box, double x, double y) {
@@ -36,9 +49,9 @@ std::string point_text(double x, double y) { return fmt::format("({:.2f}, {:.2f}
 
 mon::OutputGrid make_output_grid(const formats::CaseConfig& config, const formats::Georef& georef) {
   if (!config.terrain) throw std::invalid_argument("the output raster needs a [terrain] case");
-  const RasterSampler dem(config.terrain->dem);
+  const RasterSampler dem(config.terrain->dem, "terrain.dem");
   std::optional<RasterSampler> failure;
-  if (config.terrain->failure_surface) failure.emplace(*config.terrain->failure_surface);
+  if (config.terrain->failure_surface) failure.emplace(*config.terrain->failure_surface, "terrain.failure_surface");
   const auto& gt = dem.geotransform();
   const double dem_dx = gt[1], dem_dy = -gt[5];
   const double r = config.output.raster_resolution > 0.0 ? config.output.raster_resolution : dem_dx;
@@ -163,33 +176,38 @@ std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, 
     return problems;
   }
   // The DEM itself gives the CRS and the extent, so this runs before prep as well.
+  // Before prep (no georef: `validate`) prep's own checks (check_prep_inputs) report an
+  // unreadable DEM and an AOI off the DEM, once; after it (run, post) they are reported here.
   std::optional<RasterSampler> dem;
   try {
-    dem.emplace(config.terrain->dem);
-  } catch (const formats::InputError&) {
-    return problems;  // an unreadable DEM is reported by prep's checks (check_prep_inputs), once
+    dem.emplace(config.terrain->dem, "terrain.dem");
+  } catch (const formats::InputError& e) {
+    if (georef)
+      for (const auto& d : e.diagnostics()) problems.push_back(d);
+    return problems;
   }
   const std::string crs = georef && !georef->crs_wkt.empty() ? georef->crs_wkt : dem->crs_wkt();
   const auto sections = resolve_sections(config, crs, problems);
-  const auto& gt = dem->geotransform();
-  const std::array<double, 4> extent{gt[0], gt[3] + dem->ny() * gt[5], gt[0] + dem->nx() * gt[1], gt[3]};
-  const auto& aoi = config.terrain->aoi;
-  const std::array<double, 4> box = (aoi[2] > aoi[0] && aoi[3] > aoi[1])
-                                        ? std::array<double, 4>{std::max(aoi[0], extent[0]), std::max(aoi[1], extent[1]),
-                                                                std::min(aoi[2], extent[2]), std::min(aoi[3], extent[3])}
-                                        : extent;
-  const std::string box_text = fmt::format("[{:.2f}, {:.2f}, {:.2f}, {:.2f}]", box[0], box[1], box[2], box[3]);
+  const Box extent = extent_of(dem->geotransform(), dem->nx(), dem->ny());
+  const Box box = domain_in(config.terrain->aoi, extent);
+  if (box[0] >= box[2] || box[1] >= box[3]) {
+    // Every section and probe would be outside: the AOI is at fault, said once.
+    if (georef)
+      problems.push_back({config.case_file, 0, "terrain.aoi",
+                          "AOI " + box_text(config.terrain->aoi) + " does not overlap the DEM " + box_text(extent)});
+    return problems;
+  }
   for (const auto& section : sections)
     for (std::size_t p = 0; p < section.line.size(); ++p) {
       const auto& q = section.line[p];
       if (!inside(box, q[0], q[1]))
         problems.push_back({config.case_file, 0, "sections." + section.name + ".line[" + std::to_string(p) + "]",
-                            "point " + point_text(q[0], q[1]) + " is outside the domain " + box_text});
+                            "point " + point_text(q[0], q[1]) + " is outside the domain " + box_text(box)});
     }
   for (const auto& p : config.probes) {
     const std::string key = "probes." + p.name;
     if (!inside(box, p.x, p.y)) {
-      problems.push_back({config.case_file, 0, key, "point " + point_text(p.x, p.y) + " is outside the domain " + box_text});
+      problems.push_back({config.case_file, 0, key, "point " + point_text(p.x, p.y) + " is outside the domain " + box_text(box)});
       continue;
     }
     const double ground = dem->at(p.x, p.y);
@@ -198,6 +216,21 @@ std::vector<Diagnostic> check_monitor_inputs(const formats::CaseConfig& config, 
                           fmt::format("probe at z = {:.2f} m is below the terrain ({:.2f} m at this point)", *p.z,
                                       ground)});
   }
+  return problems;
+}
+
+std::vector<Diagnostic> check_prep_matches_case(const formats::CaseConfig& config, const formats::Georef& georef,
+                                                const std::filesystem::path& georef_path) {
+  std::vector<Diagnostic> problems;
+  if (!config.terrain) return problems;
+  const Box& aoi = config.terrain->aoi;
+  bool same = true;
+  for (std::size_t k = 0; k < 4; ++k) same = same && std::abs(aoi[k] - georef.aoi[k]) <= 1e-6 * std::max(1.0, std::abs(aoi[k]));
+  if (!same)
+    problems.push_back({config.case_file, 0, "terrain.aoi",
+                        "the AOI is " + box_text(aoi) + " but " + georef_path.string() + " was prepared for " +
+                            box_text(georef.aoi) + ": run `slidewave prep " + config.case_file.filename().string() +
+                            "` again"});
   return problems;
 }
 

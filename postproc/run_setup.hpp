@@ -49,6 +49,12 @@ solver::monitors::MonitorSpec make_monitor_spec(const formats::CaseConfig& confi
 std::vector<formats::Diagnostic> check_monitor_inputs(const formats::CaseConfig& config,
                                                       const std::optional<formats::Georef>& georef);
 
+// build/ is prep's output for this case: the AOI of prep's georeference (read from
+// `georef_path`) is the case's terrain.aoi. A case edited since prep would otherwise run, or
+// map, the old area without a word (make reruns prep; a stage run by hand does not).
+std::vector<formats::Diagnostic> check_prep_matches_case(const formats::CaseConfig& config, const formats::Georef& georef,
+                                                         const std::filesystem::path& georef_path);
+
 // Lab cases have no DEM: their domain is the mesh. Probes and section points (local
 // coordinates, as in `spec`) outside the bounding box of the initial point cloud are
 // refused, naming the case file and key (run calls this once the mesh is read).

@@ -143,10 +143,6 @@ std::vector<double> scheme_row(const solver::StepReport& r, const RemeshVolumes&
   return row;
 }
 
-// The report of the initial state, for the t = 0 row: volumes of the remeshed initial
-// cloud, energies with the lumped element mass rho V_e / (Dim + 1) per node (the scheme's
-// nodal mass, which it only assembles inside a step). No step yet: dt, iterations and
-// cut-backs are 0, the residuals NaN.
 // The rigid faces of prep's mesh (the groups that are rigid walls by definition: DESIGN, Solver),
 // each once even where groups share an entity, in the frame of the point cloud.
 template <int Dim>
@@ -167,6 +163,10 @@ std::vector<typename solver::RigidSurface<Dim>::Face> rigid_faces(const formats:
   return out;
 }
 
+// The report of the initial state, for the t = 0 row: volumes of the remeshed initial
+// cloud, energies with the lumped element mass rho V_e / (Dim + 1) per node (the scheme's
+// nodal mass, which it only assembles inside a step). No step yet: dt, iterations and
+// cut-backs are 0, the residuals NaN.
 template <int Dim>
 solver::StepReport initial_report(const solver::ParticleMesh<Dim>& mesh, const solver::MaterialTable& materials,
                                   const std::array<double, 3>& gravity) {
@@ -298,6 +298,261 @@ solver::linalg::SolverSettings linear_solver(const std::string& name, double tol
   return s;
 }
 
+// The case's parts with the index of their material (an unknown material is an input error,
+// before any long work).
+std::vector<solver::PartAssignment> part_assignments(const formats::CaseConfig& config,
+                                                     const solver::MaterialTable& materials) {
+  std::vector<solver::PartAssignment> parts;
+  for (const auto& part : config.parts) {
+    const int index = solver::material_index(materials, part.material);
+    if (index < 0)
+      throw formats::InputError(problem(config.case_file, "parts." + part.group + ".material",
+                                        "unknown material '" + part.material + "'"));
+    parts.push_back({part.group, index, part.initial_velocity});
+  }
+  return parts;
+}
+
+// prep's georeference (terrain cases), refused when prep made it for another AOI.
+std::optional<postproc::Georef> prep_georef(const formats::CaseConfig& config) {
+  const fs::path path = config.case_dir / "build" / "georef.json";
+  if (!config.terrain || !fs::exists(path)) return std::nullopt;
+  auto georef = postproc::read_georef(path);
+  if (auto problems = postproc::check_prep_matches_case(config, georef, path); !problems.empty())
+    throw formats::InputError(std::move(problems));
+  return georef;
+}
+
+// The scheme's settings from [solver].
+template <int Dim>
+solver::SchemeSettings<Dim> scheme_settings(const formats::SolverSection& s) {
+  solver::SchemeSettings<Dim> scheme;
+  for (int d = 0; d < Dim; ++d) scheme.gravity[d] = s.gravity[static_cast<std::size_t>(d)];
+  scheme.velocity_tolerance = s.velocity_tolerance;
+  scheme.pressure_tolerance = s.pressure_tolerance;
+  scheme.max_iterations = s.max_iterations;
+  scheme.momentum_solver = linear_solver(s.momentum_solver, 0.1 * s.velocity_tolerance);
+  scheme.pressure_solver = linear_solver(s.pressure_solver, 0.01 * s.pressure_tolerance);
+  return scheme;
+}
+
+// The time loop's settings from [solver] and the command line.
+solver::TimeSettings time_settings(const formats::SolverSection& s, const RunOptions& run_options) {
+  solver::TimeSettings time;
+  time.end_time = run_options.end_time.value_or(s.end_time);
+  time.dt = s.dt;
+  time.dt_min = s.dt_min;
+  time.cfl = s.cfl;
+  time.max_cutbacks = s.max_cutbacks;
+  time.threads = run_options.threads.value_or(s.threads);
+  time.remap_momentum = s.remesh_momentum != "off";
+  time.remap_frictional_only = s.remesh_momentum == "slides";
+  // cli/main.cpp sets PASSIVE unless the user chose: a library caller may have left it unset.
+  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
+  spdlog::info("run: {} threads (0: all cores), OMP_WAIT_POLICY={}", time.threads,
+               wait_policy ? wait_policy : "unset (OpenMP threads spin while they wait)");
+  return time;
+}
+
+// solver.volume_reference = "initial": the volume correction's target is each material's
+// volume at t = 0 (the first row of monitors.h5, so a restart finds the same) minus what has
+// left the domain since (the simulation's count, current when it remeshes: escaped nodes go
+// just before). Empty until the t = 0 row exists: the first remesh is not corrected anyway.
+template <int Dim>
+struct VolumeReference {
+  std::vector<double> initial;
+  const solver::PfemSimulation<Dim>* simulation = nullptr;
+};
+
+// The remesh the simulation calls before every step (and the run once on the initial cloud).
+// Copies share the reference and the volumes of the last remesh (the simulation keeps a copy).
+template <int Dim>
+struct RemeshStep {
+  solver::RemeshSettings settings;
+  std::shared_ptr<const solver::RigidSurface<Dim>> ground;  // terrain cases: nodes under it are lifted
+  std::shared_ptr<VolumeReference<Dim>> reference = std::make_shared<VolumeReference<Dim>>();
+  std::shared_ptr<RemeshVolumes> remeshed = std::make_shared<RemeshVolumes>();
+
+  void operator()(solver::ParticleMesh<Dim>& m) const {
+    if (ground)
+      if (const auto lifted = solver::lift_fluid_nodes(*ground, m.nodes, 0.05))
+        spdlog::debug("run: {} fluid nodes under the terrain lifted back onto it", lifted);
+    auto step_settings = settings;
+    if (!reference->initial.empty()) {
+      step_settings.reference_volume = reference->initial;
+      if (reference->simulation) {
+        const auto escaped = reference->simulation->time_state().escaped_volume_per_material;
+        for (std::size_t k = 0; k < step_settings.reference_volume.size() && k < escaped.size(); ++k)
+          step_settings.reference_volume[k] -= escaped[k];
+      }
+    }
+    const auto stats = solver::remesh<Dim>(m, step_settings);
+    remeshed->rebuild = stats.rebuild_volume_per_material;
+    remeshed->correction = stats.correction_volume_per_material;
+    // The remesh's own volume change (-vv): before (previous mesh), rebuilt, after the correction.
+    spdlog::debug("remesh: fluid volume {:.6g} -> {:.6g} -> {:.6g}, {} surface / {} interface nodes moved "
+                  "(max {:.2f} / {:.2f} h), {} dropped as dry, {} isolated",
+                  stats.volume_before, stats.volume_rebuilt, stats.volume_after, stats.surface_nodes_moved,
+                  stats.interface_nodes_moved, stats.max_surface_offset, stats.max_interface_offset, stats.dropped_dry,
+                  stats.isolated_nodes);
+  }
+};
+
+template <int Dim>
+RemeshStep<Dim> remesh_step(const formats::CaseConfig& config, const formats::MshFile& msh,
+                            const solver::ParticleMesh<Dim>& mesh, bool restart) {
+  RemeshStep<Dim> step;
+  step.settings.alpha = config.solver.alpha;
+  step.settings.wall_contact_distance = config.solver.wall_contact_distance;
+  // Lab cases: the first remesh of prep's part elements is corrected to their volume per
+  // material (RemeshSettings::initial_volume). Prep meshed the experiment's fluid body,
+  // while the first Delaunay domain of its nodes adds the wedges from the free surface to
+  // the wall nodes above and ahead of it (cases/dambreak-3d/README.md). Not on terrain: a
+  // lake is given by its level, and the wedges along its shore are no water over its
+  // surface (measured on the Tujunga demo: the correction lowered the lake gauge at t = 0
+  // to 758.84 m against the 760 m reservoir level). A restart's mesh is the remesher's own.
+  if (!restart && !config.terrain) step.settings.initial_volume = solver::measure_per_material(mesh);
+  // Terrain cases: fluid nodes more than a quarter of the mesh size under the rigid faces of
+  // prep's mesh are lifted back onto them before each remesh (solver/time/rigid_surface.hpp).
+  if (config.terrain) {
+    step.ground = std::make_shared<const solver::RigidSurface<Dim>>(rigid_faces<Dim>(msh), 0.25 * config.mesh.size);
+    spdlog::info("run: fluid nodes more than {:g} m under the {} rigid faces of the input mesh are lifted back onto them",
+                 0.25 * config.mesh.size, step.ground->size());
+  }
+  return step;
+}
+
+// The run's files in run/ and what decides when they are written: monitors.h5 (a row per
+// step) and envelopes.h5, the snapshots, the checkpoint. Every file is written whole under a
+// temporary name (write_output says what became of it on failure).
+template <int Dim>
+class RunOutputs {
+ public:
+  RunOutputs(const fs::path& run_dir, const solver::monitors::MonitorSpec& spec, const std::vector<std::string>& materials,
+             const formats::OutputSection& output)
+      : run_dir_(run_dir),
+        material_count_(materials.size()),
+        monitors_(spec),
+        table_(scheme_columns(materials, Dim)),
+        snapshot_schedule_{output.snapshot_interval, 0.0},
+        checkpoint_schedule_{output.checkpoint_interval, 0.0},
+        snapshots_(run_dir) {
+    table_.add_columns(monitors_.columns());
+  }
+
+  fs::path checkpoint_path() const { return run_dir_ / "checkpoint.h5"; }
+  const MonitorTable& table() const { return table_; }
+  std::size_t snapshot_count() const { return snapshots_.snapshots().size(); }
+
+  // Continues a checkpoint's rows, envelopes and schedules; the case must still declare
+  // the monitors it had (else an input error).
+  void restore(const solver::checkpoint::Checkpoint<Dim>& restart) {
+    restore_rows(checkpoint_path(), restart.monitors, table_);
+    if (monitors_.envelope_state().has_value() != restart.envelopes.has_value())
+      throw formats::InputError(problem(checkpoint_path(), "",
+                                        "the checkpoint and the case disagree on map envelopes (case.toml changed since "
+                                        "the run started?); run again without --restart"));
+    if (restart.envelopes) {
+      try {
+        monitors_.restore_envelopes(*restart.envelopes);
+      } catch (const std::invalid_argument& e) {
+        throw formats::InputError(problem(checkpoint_path(), "", std::string("map envelopes: ") + e.what()));
+      }
+    }
+    snapshot_schedule_.next = restart.next_snapshot_time;
+    checkpoint_schedule_.next = restart.next_checkpoint_time;
+    // Snapshots the interrupted run wrote after its checkpoint go: they are written again.
+    snapshots_.resume(restart.time.step);
+  }
+
+  // A fresh run replaces the previous run's (--overwrite): its snapshots would otherwise
+  // stay listed in run/snapshots/, and its checkpoint would be taken by a later --restart
+  // if this run were killed before its first one. `initial` (remeshed) is the row t = 0 of
+  // monitors.h5, and it defines the initial lake of the map envelopes.
+  void start(const solver::ParticleMesh<Dim>& initial, const solver::StepReport& report, const RemeshVolumes& remeshed) {
+    snapshots_.resume(-1);
+    std::error_code ignored;
+    fs::remove(checkpoint_path(), ignored);
+    append_row(report, remeshed, initial);
+    snapshot_schedule_.passed(0.0);
+    checkpoint_schedule_.passed(0.0);
+  }
+
+  void append_row(const solver::StepReport& report, const RemeshVolumes& remeshed, const solver::ParticleMesh<Dim>& mesh) {
+    auto row = scheme_row<Dim>(report, remeshed, mesh, material_count_);
+    const auto values = monitors_.sample(mesh, report.time);
+    row.insert(row.end(), values.begin(), values.end());
+    table_.append_row(row);
+  }
+
+  void write_monitors() {
+    const fs::path monitors_path = run_dir_ / "monitors.h5", envelopes_path = run_dir_ / "envelopes.h5";
+    write_output(monitors_path, [&] { table_.write(monitors_path); });
+    if (const auto* maps = monitors_.envelopes())
+      write_output(envelopes_path, [&] { solver::monitors::write_envelopes(envelopes_path, *maps); });
+  }
+
+  void write_snapshot(const solver::ParticleMesh<Dim>& m, double t, long step) {
+    write_output(run_dir_ / solver::output::snapshot_name(step), [&] { snapshots_.write(m, t, step); });
+  }
+
+  // The whole state between two steps; the outputs it points to are written first, so that
+  // a checkpoint never refers to rows or snapshots that are not on disk.
+  void write_checkpoint(const solver::PfemSimulation<Dim>& simulation) {
+    write_monitors();
+    solver::checkpoint::Checkpoint<Dim> state;
+    state.mesh = simulation.mesh();
+    state.time = simulation.time_state();
+    state.next_snapshot_time = snapshot_schedule_.next;
+    state.snapshots_written = static_cast<long>(snapshots_.snapshots().size());
+    state.next_checkpoint_time = checkpoint_schedule_.next;
+    state.monitors = rows_of(table_);
+    state.envelopes = monitors_.envelope_state();
+    const fs::path path = checkpoint_path();
+    write_output(path, [&] { solver::checkpoint::write_checkpoint<Dim>(path, state); });
+  }
+
+  // After a step: its row, and the snapshot and checkpoint when they are due.
+  void after_step(const solver::StepReport& r, const RemeshVolumes& remeshed, const solver::ParticleMesh<Dim>& m,
+                  const solver::PfemSimulation<Dim>& simulation) {
+    append_row(r, remeshed, m);
+    if (snapshot_schedule_.due(r.time)) {
+      write_snapshot(m, r.time, r.step);
+      snapshot_schedule_.passed(r.time);
+      write_monitors();
+    }
+    if (checkpoint_schedule_.due(r.time)) {
+      checkpoint_schedule_.passed(r.time);
+      write_checkpoint(simulation);
+    }
+  }
+
+ private:
+  fs::path run_dir_;
+  std::size_t material_count_;
+  solver::monitors::RunMonitors<Dim> monitors_;
+  MonitorTable table_;
+  Schedule snapshot_schedule_, checkpoint_schedule_;
+  solver::output::SnapshotSeries snapshots_;
+};
+
+// The warning at the end of a run that lost nodes across the domain's edge, against each
+// material's initial volume (row 0 of monitors.h5 is the state at t = 0).
+void warn_escaped(const solver::TimeState& state, const MonitorTable& table, const std::vector<std::string>& materials,
+                  int dim) {
+  if (state.escaped_nodes == 0) return;
+  std::vector<std::string> escaped;
+  for (std::size_t m = 0; m < materials.size() && m < state.escaped_volume_per_material.size(); ++m) {
+    if (!(state.escaped_volume_per_material[m] > 0.0)) continue;
+    const double initial = table.values("volume." + materials[m]).front();
+    escaped.push_back(fmt::format("{:.4g} {} of {} ({:.3g}% of its initial volume)", state.escaped_volume_per_material[m],
+                                  dim == 2 ? "m2" : "m3", materials[m],
+                                  100.0 * state.escaped_volume_per_material[m] / std::max(initial, 1e-300)));
+  }
+  spdlog::warn("run: {} nodes left the domain and were removed, carrying {} (monitors.h5: escaped_volume.*)",
+               state.escaped_nodes, fmt::join(escaped, ", "));
+}
+
 template <int Dim>
 int run_dimension(const formats::CaseConfig& config, const RunOptions& run_options, const GlobalOptions& options) {
   // From here on Ctrl-C and SIGTERM stop the run between two steps, with a checkpoint.
@@ -307,34 +562,17 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   if (!fs::exists(msh_path))
     throw formats::InputError(problem(msh_path, "", "no initial mesh: run `slidewave prep " + config.case_file.filename().string() + "` first"));
 
-  // Materials and parts (bad references are input errors, before any long work).
+  // Materials, parts and monitors (bad input is an error here, before any long work).
   solver::MaterialTable materials = solver::material_table_from_case(config);
   std::vector<std::string> material_names;
   for (const auto& m : materials.materials) material_names.push_back(m.name);
-  std::vector<solver::PartAssignment> parts;
-  for (const auto& part : config.parts) {
-    const int index = solver::material_index(materials, part.material);
-    if (index < 0)
-      throw formats::InputError(problem(config.case_file, "parts." + part.group + ".material",
-                                        "unknown material '" + part.material + "'"));
-    parts.push_back({part.group, index, part.initial_velocity});
-  }
-
-  std::optional<postproc::Georef> georef;
-  const fs::path georef_path = config.case_dir / "build" / "georef.json";
-  if (config.terrain && fs::exists(georef_path)) {
-    georef = postproc::read_georef(georef_path);
-    if (auto problems = postproc::check_prep_matches_case(config, *georef, georef_path); !problems.empty())
-      throw formats::InputError(std::move(problems));
-  }
-  const auto monitor_spec = postproc::make_monitor_spec(config, material_names, georef, Dim);
+  const auto parts = part_assignments(config, materials);
+  const auto monitor_spec = postproc::make_monitor_spec(config, material_names, prep_georef(config), Dim);
 
   const fs::path checkpoint_path = run_dir / "checkpoint.h5";
-  const fs::path monitors_path = run_dir / "monitors.h5";
-  const fs::path envelopes_path = run_dir / "envelopes.h5";
   // A restart rewrites the files of its own run; a fresh run replaces nothing unasked.
   if (!run_options.restart)
-    formats::check_writable({monitors_path, run_dir / "run.xdmf", checkpoint_path, envelopes_path},
+    formats::check_writable({run_dir / "monitors.h5", run_dir / "run.xdmf", checkpoint_path, run_dir / "envelopes.h5"},
                             overwrite_policy(options));
 
   // Initial state: the msh point cloud, or the checkpoint (refused with exit 3 when damaged).
@@ -358,131 +596,28 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
       throw formats::InputError(std::move(problems));
   check_output_folder(run_dir);
 
-  // Settings from [solver].
   const auto& s = config.solver;
-  solver::SchemeSettings<Dim> scheme;
-  for (int d = 0; d < Dim; ++d) scheme.gravity[d] = s.gravity[static_cast<std::size_t>(d)];
-  scheme.velocity_tolerance = s.velocity_tolerance;
-  scheme.pressure_tolerance = s.pressure_tolerance;
-  scheme.max_iterations = s.max_iterations;
-  scheme.momentum_solver = linear_solver(s.momentum_solver, 0.1 * s.velocity_tolerance);
-  scheme.pressure_solver = linear_solver(s.pressure_solver, 0.01 * s.pressure_tolerance);
-  solver::TimeSettings time;
-  time.end_time = run_options.end_time.value_or(s.end_time);
-  time.dt = s.dt;
-  time.dt_min = s.dt_min;
-  time.cfl = s.cfl;
-  time.max_cutbacks = s.max_cutbacks;
-  time.threads = run_options.threads.value_or(s.threads);
-  time.remap_momentum = s.remesh_momentum != "off";
-  time.remap_frictional_only = s.remesh_momentum == "slides";
-  // cli/main.cpp sets PASSIVE unless the user chose: a library caller may have left it unset.
-  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
-  spdlog::info("run: {} threads (0: all cores), OMP_WAIT_POLICY={}", time.threads,
-               wait_policy ? wait_policy : "unset (OpenMP threads spin while they wait)");
-  solver::RemeshSettings remesh_settings;
-  remesh_settings.alpha = s.alpha;
-  remesh_settings.wall_contact_distance = s.wall_contact_distance;
-  // Lab cases: the first remesh of prep's part elements is corrected to their volume per
-  // material (RemeshSettings::initial_volume). Prep meshed the experiment's fluid body,
-  // while the first Delaunay domain of its nodes adds the wedges from the free surface to
-  // the wall nodes above and ahead of it (cases/dambreak-3d/README.md). Not on terrain: a
-  // lake is given by its level, and the wedges along its shore are no water over its
-  // surface (measured on the Tujunga demo: the correction lowered the lake gauge at t = 0
-  // to 758.84 m against the 760 m reservoir level). A restart's mesh is the remesher's own.
-  if (!restart && !config.terrain) remesh_settings.initial_volume = solver::measure_per_material(mesh);
-  // solver.volume_reference = "initial": the volume correction's target is each material's
-  // volume at t = 0 (the first row of monitors.h5, so a restart finds the same) minus what has
-  // left the domain since (the simulation's count, current when it remeshes: escaped nodes go
-  // just before). Empty until the t = 0 row exists: the first remesh is not corrected anyway.
-  struct VolumeReference {
-    std::vector<double> initial;
-    const solver::PfemSimulation<Dim>* simulation = nullptr;
-  };
-  const auto reference = std::make_shared<VolumeReference>();
-  // Terrain cases: fluid nodes more than a quarter of the mesh size under the rigid faces of
-  // prep's mesh are lifted back onto them before each remesh (solver/time/rigid_surface.hpp).
-  std::shared_ptr<const solver::RigidSurface<Dim>> ground;
-  if (config.terrain) {
-    ground = std::make_shared<const solver::RigidSurface<Dim>>(rigid_faces<Dim>(formats::read_msh(msh_path)),
-                                                               0.25 * config.mesh.size);
-    spdlog::info("run: fluid nodes more than {:g} m under the {} rigid faces of the input mesh are lifted back onto them",
-                 0.25 * config.mesh.size, ground->size());
-  }
-  const auto remeshed = std::make_shared<RemeshVolumes>();
-  const auto remesh = [remesh_settings, reference, ground, remeshed](solver::ParticleMesh<Dim>& m) {
-    if (ground)
-      if (const auto lifted = solver::lift_fluid_nodes(*ground, m.nodes, 0.05))
-        spdlog::debug("run: {} fluid nodes under the terrain lifted back onto it", lifted);
-    auto settings = remesh_settings;
-    if (!reference->initial.empty()) {
-      settings.reference_volume = reference->initial;
-      if (reference->simulation) {
-        const auto escaped = reference->simulation->time_state().escaped_volume_per_material;
-        for (std::size_t k = 0; k < settings.reference_volume.size() && k < escaped.size(); ++k)
-          settings.reference_volume[k] -= escaped[k];
-      }
-    }
-    const auto stats = solver::remesh<Dim>(m, settings);
-    remeshed->rebuild = stats.rebuild_volume_per_material;
-    remeshed->correction = stats.correction_volume_per_material;
-    // The remesh's own volume change (-vv): before (previous mesh), rebuilt, after the correction.
-    spdlog::debug("remesh: fluid volume {:.6g} -> {:.6g} -> {:.6g}, {} surface / {} interface nodes moved "
-                  "(max {:.2f} / {:.2f} h), {} dropped as dry, {} isolated",
-                  stats.volume_before, stats.volume_rebuilt, stats.volume_after, stats.surface_nodes_moved,
-                  stats.interface_nodes_moved, stats.max_surface_offset, stats.max_interface_offset, stats.dropped_dry,
-                  stats.isolated_nodes);
-  };
+  const auto scheme = scheme_settings<Dim>(s);
+  const auto time = time_settings(s, run_options);
+  const auto remesh = remesh_step<Dim>(config, msh, mesh, restart.has_value());
 
   // The monitors: columns, and the rows and envelopes so far (a restart's, or t = 0's).
-  solver::monitors::RunMonitors<Dim> monitors(monitor_spec);
-  MonitorTable table(scheme_columns(material_names, Dim));
-  table.add_columns(monitors.columns());
-  const std::size_t material_count = material_names.size();
-  Schedule snapshot_schedule{config.output.snapshot_interval, 0.0};
-  Schedule checkpoint_schedule{config.output.checkpoint_interval, 0.0};
-  solver::output::SnapshotSeries snapshots(run_dir);
+  RunOutputs<Dim> outputs(run_dir, monitor_spec, material_names, config.output);
   if (restart) {
-    restore_rows(checkpoint_path, restart->monitors, table);
-    if (monitors.envelope_state().has_value() != restart->envelopes.has_value())
-      throw formats::InputError(problem(checkpoint_path, "",
-                                        "the checkpoint and the case disagree on map envelopes (case.toml changed since "
-                                        "the run started?); run again without --restart"));
-    if (restart->envelopes) {
-      try {
-        monitors.restore_envelopes(*restart->envelopes);
-      } catch (const std::invalid_argument& e) {
-        throw formats::InputError(problem(checkpoint_path, "", std::string("map envelopes: ") + e.what()));
-      }
-    }
-    snapshot_schedule.next = restart->next_snapshot_time;
-    checkpoint_schedule.next = restart->next_checkpoint_time;
-    // Snapshots the interrupted run wrote after its checkpoint go: they are written again.
-    snapshots.resume(restart->time.step);
+    outputs.restore(*restart);
   } else {
-    // A fresh run replaces the previous run's (--overwrite): its snapshots would otherwise
-    // stay listed in run/snapshots/, and its checkpoint would be taken by a later --restart
-    // if this run were killed before its first one.
-    snapshots.resume(-1);
-    std::error_code ignored;
-    fs::remove(checkpoint_path, ignored);
     // The initial state, remeshed (the msh point cloud has no elements yet) on a copy: the
-    // simulation remeshes at the start of its first step. Its row is t = 0 of monitors.h5,
-    // and it defines the initial lake of the map envelopes.
+    // simulation remeshes at the start of its first step.
     solver::ParticleMesh<Dim> initial = mesh;
     remesh(initial);
-    auto row = scheme_row<Dim>(initial_report<Dim>(initial, materials, s.gravity), *remeshed, initial, material_count);
-    const auto values = monitors.sample(initial, 0.0);
-    row.insert(row.end(), values.begin(), values.end());
-    table.append_row(row);
-    snapshot_schedule.passed(0.0);
-    checkpoint_schedule.passed(0.0);
+    outputs.start(initial, initial_report<Dim>(initial, materials, s.gravity), *remesh.remeshed);
   }
 
   if (s.volume_reference == "initial")
-    for (const auto& name : material_names) reference->initial.push_back(table.values("volume." + name).front());
+    for (const auto& name : material_names)
+      remesh.reference->initial.push_back(outputs.table().values("volume." + name).front());
   solver::PfemSimulation<Dim> simulation(std::move(mesh), materials, scheme, time, remesh);
-  reference->simulation = &simulation;
+  remesh.reference->simulation = &simulation;
   // Nodes that leave the domain (the rigid nodes' box plus a margin) are removed and their
   // volume counted (escaped_volume.* columns), rather than flying on until they break a step.
   solver::EscapeDomain<Dim> escape;
@@ -492,57 +627,22 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   simulation.set_escape_domain(escape);
   if (restart) simulation.resume(restart->time);
 
-  auto write_monitors = [&] {
-    write_output(monitors_path, [&] { table.write(monitors_path); });
-    if (const auto* maps = monitors.envelopes())
-      write_output(envelopes_path, [&] { solver::monitors::write_envelopes(envelopes_path, *maps); });
-  };
-  auto write_snapshot = [&](const solver::ParticleMesh<Dim>& m, double t, long step) {
-    write_output(run_dir / solver::output::snapshot_name(step), [&] { snapshots.write(m, t, step); });
-  };
-  // The whole state between two steps; the outputs it points to are written first, so that
-  // a checkpoint never refers to rows or snapshots that are not on disk.
-  auto write_checkpoint = [&] {
-    write_monitors();
-    solver::checkpoint::Checkpoint<Dim> state;
-    state.mesh = simulation.mesh();
-    state.time = simulation.time_state();
-    state.next_snapshot_time = snapshot_schedule.next;
-    state.snapshots_written = static_cast<long>(snapshots.snapshots().size());
-    state.next_checkpoint_time = checkpoint_schedule.next;
-    state.monitors = rows_of(table);
-    state.envelopes = monitors.envelope_state();
-    write_output(checkpoint_path, [&] { solver::checkpoint::write_checkpoint<Dim>(checkpoint_path, state); });
-  };
-
   if (!restart) {
     // The first frame is prep's mesh, its elements and the free surface they bound. The flags
     // are set on a copy: the simulation's mesh keeps no faces, so that its first remesh
     // knows it did not build that mesh (remesh.hpp).
     auto first_frame = simulation.mesh();
     solver::fem::update_boundary_faces(first_frame);
-    write_snapshot(first_frame, 0.0, 0);
-    write_monitors();
+    outputs.write_snapshot(first_frame, 0.0, 0);
+    outputs.write_monitors();
   }
 
   auto progress = ProgressReporter::on_stderr(options.progress, "run");
   const double span = std::max(time.end_time - start_time, 1e-300);
   auto on_step = [&](const solver::StepReport& r, const solver::ParticleMesh<Dim>& m) {
-    auto row = scheme_row<Dim>(r, *remeshed, m, material_count);
-    const auto values = monitors.sample(m, r.time);
-    row.insert(row.end(), values.begin(), values.end());
-    table.append_row(row);
     spdlog::debug("run: step {} t = {} s dt = {:.3g} s, {} iterations, {} cut-backs", r.step, r.time, r.dt,
                   r.scheme.iterations, r.cutbacks);
-    if (snapshot_schedule.due(r.time)) {
-      write_snapshot(m, r.time, r.step);
-      snapshot_schedule.passed(r.time);
-      write_monitors();
-    }
-    if (checkpoint_schedule.due(r.time)) {
-      checkpoint_schedule.passed(r.time);
-      write_checkpoint();
-    }
+    outputs.after_step(r, *remesh.remeshed, m, simulation);
     progress.update((r.time - start_time) / span,
                     fmt::format("t={:.4g} s step {} dt={:.2e} s iter {}", r.time, r.step, r.dt, r.scheme.iterations));
     return !interrupt.requested();
@@ -553,12 +653,12 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   } catch (const solver::DivergenceError& error) {
     progress.finish("diverged");
     // The simulation is back at the start of the failed step: the last good state.
-    write_checkpoint();
+    outputs.write_checkpoint(simulation);
     spdlog::error("run: {}; the checkpoint of the last good step (t = {} s, step {}) is in {}", error.what(),
                   simulation.time(), simulation.step_count(), checkpoint_path.string());
     return exit_code::failure;
   }
-  write_checkpoint();
+  outputs.write_checkpoint(simulation);
   if (interrupt.requested()) {
     progress.finish("interrupted");
     spdlog::error("run: {}: stopped at t = {} s, step {}, checkpoint in {}; continue with `slidewave run --restart {}`",
@@ -567,22 +667,9 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
     return interrupted_exit_code(interrupt.signal());
   }
   progress.finish(fmt::format("t={:.4g} s, {} steps", simulation.time(), simulation.step_count()));
-  const auto state = simulation.time_state();
-  if (state.escaped_nodes > 0) {
-    // Reported against the initial volume: row 0 of monitors.h5 is the state at t = 0.
-    std::vector<std::string> escaped;
-    for (std::size_t m = 0; m < material_count && m < state.escaped_volume_per_material.size(); ++m) {
-      if (!(state.escaped_volume_per_material[m] > 0.0)) continue;
-      const double initial = table.values("volume." + material_names[m]).front();
-      escaped.push_back(fmt::format("{:.4g} {} of {} ({:.3g}% of its initial volume)", state.escaped_volume_per_material[m],
-                                    Dim == 2 ? "m2" : "m3", material_names[m],
-                                    100.0 * state.escaped_volume_per_material[m] / std::max(initial, 1e-300)));
-    }
-    spdlog::warn("run: {} nodes left the domain and were removed, carrying {} (monitors.h5: escaped_volume.*)",
-                 state.escaped_nodes, fmt::join(escaped, ", "));
-  }
+  warn_escaped(simulation.time_state(), outputs.table(), material_names, Dim);
   spdlog::info("run: done at t = {} s after {} steps; {} snapshots in {}", simulation.time(), simulation.step_count(),
-               snapshots.snapshots().size(), run_dir.string());
+               outputs.snapshot_count(), run_dir.string());
   return exit_code::ok;
 }
 

@@ -1,5 +1,7 @@
 #include "solver/linalg/amg.hpp"
 
+#include "solver/linalg/parallel_sparse.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -168,13 +170,17 @@ void SmoothedAggregationAmg::setup(const SparseMatrix& matrix, const AmgSettings
     const SparseMatrix T = tentative_prolongator(owner, count, block);
     // P = (I - omega D^-1 A) T, omega = 4 / (3 lambda_max): damps the high-frequency part
     // of the tentative basis functions (the "smoothed" of smoothed aggregation).
+    // The products on all threads, bitwise the serial ones (parallel_sparse.hpp).
     const double omega = 4.0 / (3.0 * levels_.back().lambda_max);
-    const SparseMatrix AT = A * T;
+    const SparseMatrix AT = parallel_product(A, T);
     Level& fine = levels_.back();
-    fine.P = T - SparseMatrix((omega * fine.inverse_diagonal).asDiagonal() * AT);
-    fine.R = fine.P.transpose();
+    const Vector scaling = omega * fine.inverse_diagonal;
+    fine.P = by_row_blocks(T.rows(), T.cols(), [&](Eigen::Index first, Eigen::Index count) -> SparseMatrix {
+      return T.middleRows(first, count) - SparseMatrix(scaling.segment(first, count).asDiagonal() * AT.middleRows(first, count));
+    });
+    fine.R = parallel_transpose(fine.P);
     Level next;
-    next.coarse = fine.R * (A * fine.P);
+    next.coarse = parallel_product(fine.R, parallel_product(A, fine.P));
     levels_.push_back(std::move(next));
     threshold *= 0.5;  // coarse operators are denser: keep their aggregates from shrinking
   }

@@ -17,46 +17,84 @@ struct NodeGraph {
   std::vector<double> strength;  // s_ab^2 / (s_aa s_bb), to pick the strongest
 };
 
+// Node rows computed by one block of nodes: CSR relative to the block's first node.
+struct NodeRows {
+  std::vector<int> start{0};
+  std::vector<int> columns;
+  std::vector<double> values;
+};
+
+// Each node's row of the block norms (phase 1) and of the strong graph (phase 2) depends on
+// that node's matrix rows alone (and, in phase 2, on every node's diagonal): blocks of nodes
+// run on all threads into their own arrays, joined in node order, so the graph is the
+// serial one whatever the thread count.
 NodeGraph strong_couplings(const SparseMatrix& A, int block, double threshold) {
   const int n = static_cast<int>(A.rows()) / block;
-  // Node-level squared block norms, row by row of nodes (a's entries with node b summed).
-  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<int> columns;
-  std::vector<double> squares;
+  const int blocks = A.rows() < parallel_sparse_min_rows ? 1 : std::max(1, omp_get_max_threads());
+  const auto first_node = [&](int k) { return static_cast<int>(static_cast<long long>(n) * k / blocks); };
+  std::vector<NodeRows> norms(static_cast<std::size_t>(blocks)), strong(static_cast<std::size_t>(blocks));
   std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
-  std::vector<int> marker(static_cast<std::size_t>(n), -1), slot(static_cast<std::size_t>(n), 0);
-  columns.reserve(static_cast<std::size_t>(A.nonZeros()) / static_cast<std::size_t>(block * block) + 1);
-  squares.reserve(columns.capacity());
-  for (int a = 0; a < n; ++a) {
-    for (int r = a * block; r < (a + 1) * block; ++r)
-      for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
-        const int b = static_cast<int>(it.col()) / block;
-        if (marker[b] != a) {
-          marker[b] = a;
-          slot[b] = static_cast<int>(columns.size());
-          columns.push_back(b);
-          squares.push_back(0.0);
-        }
-        squares[static_cast<std::size_t>(slot[b])] += it.value() * it.value();
+  const double threshold2 = threshold * threshold;
+#pragma omp parallel if (blocks > 1)
+  {
+    // Phase 1: node-level squared block norms, a's entries with node b summed; marker[b]
+    // is the last node whose row met b, slot[b] where its sum is.
+#pragma omp for schedule(static, 1)
+    for (int k = 0; k < blocks; ++k) {
+      NodeRows& mine = norms[static_cast<std::size_t>(k)];
+      std::vector<int> marker(static_cast<std::size_t>(n), -1), slot(static_cast<std::size_t>(n), 0);
+      const int first = first_node(k), last = first_node(k + 1);
+      if (A.isCompressed()) {
+        const auto entries = static_cast<std::size_t>(A.outerIndexPtr()[last * block] - A.outerIndexPtr()[first * block]);
+        mine.columns.reserve(entries / static_cast<std::size_t>(block * block) + 1);
+        mine.values.reserve(mine.columns.capacity());
       }
-    if (marker[a] == a) diagonal[a] = std::sqrt(squares[static_cast<std::size_t>(slot[a])]);
-    start[a + 1] = static_cast<int>(columns.size());
+      for (int a = first; a < last; ++a) {
+        for (int r = a * block; r < (a + 1) * block; ++r)
+          for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
+            const int b = static_cast<int>(it.col()) / block;
+            if (marker[b] != a) {
+              marker[b] = a;
+              slot[b] = static_cast<int>(mine.columns.size());
+              mine.columns.push_back(b);
+              mine.values.push_back(0.0);
+            }
+            mine.values[static_cast<std::size_t>(slot[b])] += it.value() * it.value();
+          }
+        if (marker[a] == a) diagonal[a] = std::sqrt(mine.values[static_cast<std::size_t>(slot[a])]);
+        mine.start.push_back(static_cast<int>(mine.columns.size()));
+      }
+    }
+    // Phase 2 (after the implicit barrier: every diagonal is known): the strong couplings.
+#pragma omp for schedule(static, 1)
+    for (int k = 0; k < blocks; ++k) {
+      const NodeRows& in = norms[static_cast<std::size_t>(k)];
+      NodeRows& out = strong[static_cast<std::size_t>(k)];
+      const int first = first_node(k), last = first_node(k + 1);
+      for (int a = first; a < last; ++a) {
+        for (int j = in.start[static_cast<std::size_t>(a - first)]; j < in.start[static_cast<std::size_t>(a - first) + 1]; ++j) {
+          const int b = in.columns[static_cast<std::size_t>(j)];
+          const double scale = diagonal[a] * diagonal[b];
+          if (b == a || !(scale > 0.0)) continue;
+          const double relative = in.values[static_cast<std::size_t>(j)] / scale;
+          if (relative > threshold2) {
+            out.columns.push_back(b);
+            out.values.push_back(relative);
+          }
+        }
+        out.start.push_back(static_cast<int>(out.columns.size()));
+      }
+    }
   }
   NodeGraph graph;
   graph.start.assign(static_cast<std::size_t>(n) + 1, 0);
-  const double threshold2 = threshold * threshold;
-  for (int a = 0; a < n; ++a) {
-    for (int k = start[a]; k < start[a + 1]; ++k) {
-      const int b = columns[static_cast<std::size_t>(k)];
-      const double scale = diagonal[a] * diagonal[b];
-      if (b == a || !(scale > 0.0)) continue;
-      const double relative = squares[static_cast<std::size_t>(k)] / scale;
-      if (relative > threshold2) {
-        graph.neighbours.push_back(b);
-        graph.strength.push_back(relative);
-      }
-    }
-    graph.start[a + 1] = static_cast<int>(graph.neighbours.size());
+  for (int k = 0; k < blocks; ++k) {
+    const NodeRows& part = strong[static_cast<std::size_t>(k)];
+    const int base = static_cast<int>(graph.neighbours.size());
+    const int first = first_node(k);
+    for (std::size_t a = 1; a < part.start.size(); ++a) graph.start[static_cast<std::size_t>(first) + a] = base + part.start[a];
+    graph.neighbours.insert(graph.neighbours.end(), part.columns.begin(), part.columns.end());
+    graph.strength.insert(graph.strength.end(), part.values.begin(), part.values.end());
   }
   return graph;
 }
@@ -143,9 +181,14 @@ const SparseMatrix& SmoothedAggregationAmg::op(const Level& level) { return leve
 
 void SmoothedAggregationAmg::prepare_smoother(Level& level) {
   const SparseMatrix& A = op(level);
-  level.inverse_diagonal = A.diagonal();
-  for (Eigen::Index i = 0; i < level.inverse_diagonal.size(); ++i) {
-    const double d = level.inverse_diagonal[i];
+  // The diagonal of each row found in that row (Eigen's A.diagonal() is serial), on all threads.
+  const int rows = static_cast<int>(A.rows());
+  level.inverse_diagonal.resize(rows);
+#pragma omp parallel for schedule(static) if (rows >= parallel_sparse_min_rows)
+  for (int i = 0; i < rows; ++i) {
+    double d = 0.0;
+    for (SparseMatrix::InnerIterator it(A, i); it; ++it)
+      if (it.col() == i) d = it.value();
     level.inverse_diagonal[i] = d > 0.0 ? 1.0 / d : 1.0;
   }
   level.lambda_max = largest_eigenvalue(A, level.inverse_diagonal);

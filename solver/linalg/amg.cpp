@@ -175,6 +175,13 @@ double largest_eigenvalue(const SparseMatrix& A, const Vector& inverse_diagonal)
   return bound > 0.0 ? bound : 1.0;
 }
 
+// Row i of A x, summed in storage order from 0 (as Eigen's product and multiply()).
+double row_times(const SparseMatrix& A, const Vector& x, int i) {
+  double sum = 0.0;
+  for (SparseMatrix::InnerIterator it(A, i); it; ++it) sum += it.value() * x[it.index()];
+  return sum;
+}
+
 }  // namespace
 
 const SparseMatrix& SmoothedAggregationAmg::op(const Level& level) { return level.A ? *level.A : level.coarse; }
@@ -248,6 +255,9 @@ double SmoothedAggregationAmg::operator_complexity() const {
 
 // Chebyshev iteration on A x = b with the Jacobi preconditioner over the eigenvalue interval
 // [lambda_max / range, lambda_max] of D^-1 A (Saad, Iterative Methods, Alg. 12.1).
+// Each step is one pass over the rows, on all threads when the matrix is large
+// (parallel_matvec_min_nonzeros): x += d, r -= A d and the next d (into level.z: A d reads
+// the old one), each value computed as the serial vector expressions did, so bitwise theirs.
 void SmoothedAggregationAmg::smooth(const Level& level, const Vector& b, Vector& x, bool zero_guess,
                                     int degree) const {
   const SparseMatrix& A = op(level);
@@ -255,19 +265,38 @@ void SmoothedAggregationAmg::smooth(const Level& level, const Vector& b, Vector&
   const double theta = 0.5 * (upper + lower), delta = 0.5 * (upper - lower);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
+  const int n = static_cast<int>(b.size());
+  const bool threaded = A.nonZeros() >= parallel_matvec_min_nonzeros;
+  const Vector& inverse_diagonal = level.inverse_diagonal;
+  Vector &r = level.r, &d = level.d, &next_d = level.z;
   if (zero_guess) {
-    x.setZero(b.size());
-    level.r = b;
+    x.setZero(n);
+    r = b;
+    d = inverse_diagonal.cwiseProduct(r) / theta;
   } else {
-    level.r.noalias() = b - A * x;
+    r.resize(n);
+    d.resize(n);
+#pragma omp parallel for schedule(static) if (threaded)
+    for (int i = 0; i < n; ++i) {
+      r[i] = b[i] + -1.0 * row_times(A, x, i);  // r = b - A x
+      d[i] = inverse_diagonal[i] * r[i] / theta;
+    }
   }
-  level.d = level.inverse_diagonal.cwiseProduct(level.r) / theta;
   for (int k = 0; k < degree; ++k) {
-    x += level.d;
-    if (k + 1 == degree) break;
-    level.r.noalias() -= A * level.d;
+    if (k + 1 == degree) {
+      x += d;
+      break;
+    }
     const double rho_next = 1.0 / (2.0 * sigma - rho);
-    level.d = (rho_next * rho) * level.d + (2.0 * rho_next / delta) * level.inverse_diagonal.cwiseProduct(level.r);
+    const double keep = rho_next * rho, push = 2.0 * rho_next / delta;
+    next_d.resize(n);
+#pragma omp parallel for schedule(static) if (threaded)
+    for (int i = 0; i < n; ++i) {
+      x[i] += d[i];
+      r[i] += -1.0 * row_times(A, d, i);  // r -= A d
+      next_d[i] = keep * d[i] + push * (inverse_diagonal[i] * r[i]);
+    }
+    d.swap(next_d);
     rho = rho_next;
   }
 }
@@ -284,10 +313,11 @@ void SmoothedAggregationAmg::cycle(int index, const Vector& b, Vector& x) const 
   }
   const Level& next = levels_[static_cast<std::size_t>(index) + 1];
   smooth(level, b, x, true, settings_.smoother_degree);
-  level.r.noalias() = b - op(level) * x;
-  next.b.noalias() = level.R * level.r;
+  level.r = b;
+  multiply(op(level), x, level.r, Accumulate::subtract);
+  multiply(level.R, level.r, next.b, Accumulate::assign);
   cycle(index + 1, next.b, next.x);
-  x.noalias() += level.P * next.x;
+  multiply(level.P, next.x, x, Accumulate::add);
   smooth(level, b, x, false, settings_.smoother_degree);
 }
 

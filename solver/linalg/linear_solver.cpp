@@ -1,6 +1,7 @@
 #include "solver/linalg/linear_solver.hpp"
 
 #include "solver/linalg/amg.hpp"
+#include "solver/linalg/parallel_sparse.hpp"
 #include "solver/linalg/thread_limit.hpp"
 
 #include <Eigen/CholmodSupport>
@@ -18,7 +19,7 @@ namespace {
 // Own loop rather than Eigen's CG, for preconditioners outside Eigen's concept (a kept
 // CHOLMOD factor, the AMG V-cycle, which Eigen would make copy the matrix). The dot
 // products are Eigen's (serial, so results do not depend on the thread count); the
-// matrix-vector products run on all OpenMP threads (row-major storage).
+// matrix-vector products run on all OpenMP threads on large matrices (multiply()).
 template <typename Precondition>
 SolveStats preconditioned_cg(const SparseMatrix& A, const Vector& rhs, Vector& x, double tolerance, int max_iterations,
                              Precondition&& precondition) {
@@ -31,13 +32,14 @@ SolveStats preconditioned_cg(const SparseMatrix& A, const Vector& rhs, Vector& x
     return stats;
   }
   const double target = tolerance * rhs_norm;
-  Vector r = rhs - A * x, z(rhs.size()), Ap(rhs.size());
+  Vector r = rhs, z(rhs.size()), Ap(rhs.size());
+  multiply(A, x, r, Accumulate::subtract);
   double r_norm = r.norm();
   precondition(r, z);
   Vector p = z;
   double rz = r.dot(z);
   while (r_norm > target && stats.iterations < max_iterations) {
-    Ap.noalias() = A * p;
+    multiply(A, p, Ap, Accumulate::assign);
     const double pAp = p.dot(Ap);
     if (!(pAp > 0.0)) break;  // not SPD, or breakdown: reported as a failure below
     const double alpha = rz / pAp;

@@ -2,6 +2,36 @@
 
 namespace slidewave::solver::linalg {
 
+namespace {
+
+double row_times(const SparseMatrix& A, const Vector& x, Eigen::Index row) {
+  double sum = 0.0;
+  for (SparseMatrix::InnerIterator it(A, row); it; ++it) sum += it.value() * x[it.index()];
+  return sum;
+}
+
+template <Accumulate Mode>
+void multiply_rows(const SparseMatrix& A, const Vector& x, Vector& y) {
+  const auto rows = static_cast<int>(A.rows());
+  const double alpha = Mode == Accumulate::subtract ? -1.0 : 1.0;
+  if (Mode == Accumulate::assign) y.setZero(rows);
+  // Chunks of rows taken on demand (as Eigen's): a thread that a loaded machine runs late
+  // takes fewer of them; the sums are per row, so the split does not change the result.
+  const int chunk = std::max(1, rows / (4 * std::max(1, omp_get_max_threads())));
+#pragma omp parallel for schedule(dynamic, chunk) if (A.nonZeros() >= parallel_matvec_min_nonzeros)
+  for (int i = 0; i < rows; ++i) y[i] += alpha * row_times(A, x, i);
+}
+
+}  // namespace
+
+void multiply(const SparseMatrix& A, const Vector& x, Vector& y, Accumulate mode) {
+  switch (mode) {
+    case Accumulate::assign: return multiply_rows<Accumulate::assign>(A, x, y);
+    case Accumulate::add: return multiply_rows<Accumulate::add>(A, x, y);
+    case Accumulate::subtract: return multiply_rows<Accumulate::subtract>(A, x, y);
+  }
+}
+
 SparseMatrix parallel_product(const SparseMatrix& A, const SparseMatrix& B) {
   return by_row_blocks(A.rows(), B.cols(), [&](Eigen::Index first, Eigen::Index count) -> SparseMatrix {
     if (first == 0 && count == A.rows()) return A * B;

@@ -64,6 +64,18 @@ SparseMatrix by_row_blocks(Eigen::Index rows, Eigen::Index cols, RowsOf&& rows_o
   return result;
 }
 
+// Matrix-vector products of the solvers: y = A x (assign), y += A x (add), y -= A x
+// (subtract), bitwise Eigen's y.noalias() = A * x, y += A * x, y -= A * x (every row summed
+// in its storage order from 0, then y_i + alpha * sum with alpha = 1 or -1, as Eigen does).
+// On all threads only from parallel_matvec_min_nonzeros: Eigen's own product opens a
+// parallel region from 20 000 nonzeros, and with passive waits each region costs the wake of
+// the other thread, about what a 2-thread split of a few 100 000 nonzeros saves (the AMG
+// V-cycle at 11k 3D nodes: ~600 such regions per step, H slower on 2 threads than on 1;
+// bench/solver/README.md, session 8).
+inline constexpr Eigen::Index parallel_matvec_min_nonzeros = 250000;
+enum class Accumulate { assign, add, subtract };
+void multiply(const SparseMatrix& A, const Vector& x, Vector& y, Accumulate mode);
+
 // A * B, bitwise Eigen's.
 SparseMatrix parallel_product(const SparseMatrix& A, const SparseMatrix& B);
 

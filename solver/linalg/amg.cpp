@@ -71,6 +71,8 @@ NodeGraph strong_couplings(const SparseMatrix& A, int block, double threshold) {
       const NodeRows& in = norms[static_cast<std::size_t>(k)];
       NodeRows& out = strong[static_cast<std::size_t>(k)];
       const int first = first_node(k), last = first_node(k + 1);
+      out.columns.reserve(in.columns.size());
+      out.values.reserve(in.columns.size());
       for (int a = first; a < last; ++a) {
         for (int j = in.start[static_cast<std::size_t>(a - first)]; j < in.start[static_cast<std::size_t>(a - first) + 1]; ++j) {
           const int b = in.columns[static_cast<std::size_t>(j)];
@@ -87,6 +89,12 @@ NodeGraph strong_couplings(const SparseMatrix& A, int block, double threshold) {
     }
   }
   NodeGraph graph;
+  if (blocks == 1) {
+    graph.start = std::move(strong.front().start);
+    graph.neighbours = std::move(strong.front().columns);
+    graph.strength = std::move(strong.front().values);
+    return graph;
+  }
   graph.start.assign(static_cast<std::size_t>(n) + 1, 0);
   for (int k = 0; k < blocks; ++k) {
     const NodeRows& part = strong[static_cast<std::size_t>(k)];
@@ -226,6 +234,7 @@ void SmoothedAggregationAmg::setup(const SparseMatrix& matrix, const AmgSettings
     Level& fine = levels_.back();
     const Vector scaling = omega * fine.inverse_diagonal;
     fine.P = by_row_blocks(T.rows(), T.cols(), [&](Eigen::Index first, Eigen::Index count) -> SparseMatrix {
+      if (count == T.rows()) return T - SparseMatrix(scaling.asDiagonal() * AT);
       return T.middleRows(first, count) - SparseMatrix(scaling.segment(first, count).asDiagonal() * AT.middleRows(first, count));
     });
     fine.R = parallel_transpose(fine.P);

@@ -276,7 +276,17 @@ template <int Dim>
 void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls& wet, const RemeshSettings& settings,
                   RemeshStats& stats) {
   stats.dropped_alpha = stats.dropped_rigid = stats.dropped_dry = 0;
-  for (auto c : Cgal<Dim>::cells(t)) {
+  // Each cell's status depends on its own nodes only: the cells on all threads (the handles
+  // first gathered in iteration order; CGAL's container has no random access). The later
+  // passes read the neighbours' statuses and stay serial.
+  std::vector<typename Cgal<Dim>::Cell> cells;
+  cells.reserve(Cgal<Dim>::cell_count(t));
+  for (auto c : Cgal<Dim>::cells(t)) cells.push_back(c);
+  const auto count = static_cast<std::ptrdiff_t>(cells.size());
+  std::size_t dropped_alpha = 0, dropped_dry = 0;
+#pragma omp parallel for schedule(static) reduction(+ : dropped_alpha, dropped_dry)
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const auto c = cells[static_cast<std::size_t>(k)];
     const auto ids = cell_nodes<Dim>(c);
     const auto p = positions(nodes, ids);
     const bool all_rigid = std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
@@ -287,14 +297,16 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
       c->info() = alpha_ok && wetted && inside_walls<Dim>(nodes, ids, p) ? status_wall_wedge : no_index;
     } else if (!alpha_ok && !wall_contact_sliver<Dim>(nodes, wet, ids, p, settings.alpha)) {
       c->info() = no_index;
-      ++stats.dropped_alpha;
+      ++dropped_alpha;
     } else if (spans_air_to_dry_wall<Dim>(nodes, wet, ids, settings.wall_contact_distance)) {
       c->info() = no_index;
-      ++stats.dropped_dry;
+      ++dropped_dry;
     } else {
       c->info() = status_fluid;
     }
   }
+  stats.dropped_alpha = dropped_alpha;
+  stats.dropped_dry = dropped_dry;
   // Wedges are kept layer by layer from the fluid cells, so a wedge reached in layer l has a
   // path of at most l wedges to the water. Statuses of layer l: status_wedge_kept - l.
   const auto kept_before = [](std::int32_t status, int layer) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 #include "postproc/maps.hpp"
@@ -73,6 +74,11 @@ class NcFile {
   void close() {
     check(nc_close(id_), "close");
     open_ = false;
+  }
+  // A scalar variable that only carries attributes (grid mapping, geometry container).
+  void put_scalar(int var, const std::string& name) {
+    const int zero = 0;
+    check(nc_put_var_int(id_, var, &zero), "write " + name);
   }
   int id() const { return id_; }
 
@@ -181,6 +187,51 @@ struct SeriesVariable {
   const char* fallback_units;
 };
 
+// The (instance, time) variables of the quantities that some station has, with their CF
+// attributes (`geometry`: the geometry container, "" for none; `extra`: the kind's own
+// attributes, last), and their values to write once the definitions end.
+template <class Extra>
+std::vector<std::pair<int, std::vector<double>>> define_series(NcFile& nc, std::span<const SeriesVariable> variables,
+                                                               const std::vector<const Station*>& stations,
+                                                               std::vector<int> dims, std::size_t nt,
+                                                               const char* coordinates, const char* geometry,
+                                                               Extra&& extra) {
+  std::vector<std::pair<int, std::vector<double>>> data;
+  for (const auto& sv : variables) {
+    bool present = false;
+    for (const Station* s : stations) present = present || s->find(sv.quantity);
+    if (!present) continue;
+    const int v = nc.var(sv.name, NC_DOUBLE, dims);
+    nc.text(v, "long_name", sv.long_name);
+    if (*sv.standard_name) nc.text(v, "standard_name", sv.standard_name);
+    nc.text(v, "units", units_of(stations, sv.quantity, sv.fallback_units));
+    nc.fill(v, NC_DOUBLE, kNaN);
+    nc.text(v, "coordinates", coordinates);
+    if (*geometry) nc.text(v, "geometry", geometry);
+    nc.text(v, "grid_mapping", "crs");
+    extra(v, sv);
+    data.emplace_back(v, instance_by_time(stations, sv.quantity, nt));
+  }
+  return data;
+}
+
+// The point halfway along a polyline (its first point when it has no length).
+std::array<double, 2> line_middle(const std::vector<std::array<double, 2>>& line) {
+  double total = 0.0;
+  for (std::size_t p = 0; p + 1 < line.size(); ++p)
+    total += std::hypot(line[p + 1][0] - line[p][0], line[p + 1][1] - line[p][1]);
+  double walked = 0.0;
+  for (std::size_t p = 0; p + 1 < line.size(); ++p) {
+    const double length = std::hypot(line[p + 1][0] - line[p][0], line[p + 1][1] - line[p][1]);
+    if (walked + length >= 0.5 * total && length > 0.0) {
+      const double t = (0.5 * total - walked) / length;
+      return {line[p][0] + t * (line[p + 1][0] - line[p][0]), line[p][1] + t * (line[p + 1][1] - line[p][1])};
+    }
+    walked += length;
+  }
+  return line.front();
+}
+
 }  // namespace
 
 void write_sections_nc(const std::filesystem::path& path, const Series& series,
@@ -222,7 +273,6 @@ void write_sections_nc(const std::filesystem::path& path, const Series& series,
   xy_attributes(nc, v_xn, v_yn, projected, "section line vertices");
   nc.text(v_xn, "axis", "X");
   nc.text(v_yn, "axis", "Y");
-  (void)v_crs;
 
   static const SeriesVariable kVariables[] = {
       {"water_discharge", "water_discharge", "water discharge through the section", "", "m3 s-1"},
@@ -233,24 +283,13 @@ void write_sections_nc(const std::filesystem::path& path, const Series& series,
       {"slide_discharge", "slide_discharge", "slide discharge through the section", "", "m3 s-1"},
       {"slide_area", "slide_area", "area of the section occupied by slide", "", "m2"},
   };
-  std::vector<std::pair<int, std::vector<double>>> data;
-  for (const auto& sv : kVariables) {
-    bool present = false;
-    for (const Station* s : stations) present = present || s->find(sv.quantity);
-    if (!present) continue;
-    const int v = nc.var(sv.name, NC_DOUBLE, {d_section, d_time});
-    nc.text(v, "long_name", sv.long_name);
-    nc.text(v, "units", units_of(stations, sv.quantity, sv.fallback_units));
-    nc.fill(v, NC_DOUBLE, kNaN);
-    nc.text(v, "coordinates", "x y section_name");
-    nc.text(v, "geometry", "section_line");
-    nc.text(v, "grid_mapping", "crs");
-    if (std::string(sv.quantity).find("discharge") != std::string::npos) {
-      nc.text(v, "sign_convention", kDischargeSign);
-      nc.text(v, "comment", "integral of v.n over the part of the vertical cut occupied by the material");
-    }
-    data.emplace_back(v, instance_by_time(stations, sv.quantity, nt));
-  }
+  const auto data = define_series(nc, kVariables, stations, {d_section, d_time}, nt, "x y section_name", "section_line",
+                                  [&](int v, const SeriesVariable& sv) {
+                                    if (std::string(sv.quantity).find("discharge") == std::string::npos) return;
+                                    nc.text(v, "sign_convention", kDischargeSign);
+                                    nc.text(v, "comment",
+                                            "integral of v.n over the part of the vertical cut occupied by the material");
+                                  });
   nc.end_definitions();
 
   nc.put(v_time, series.time);
@@ -258,20 +297,7 @@ void write_sections_nc(const std::filesystem::path& path, const Series& series,
   std::vector<double> xs, ys, xn, yn;
   std::vector<int> counts;
   for (const auto* g : geometry) {
-    double total = 0.0;
-    for (std::size_t p = 0; p + 1 < g->line.size(); ++p)
-      total += std::hypot(g->line[p + 1][0] - g->line[p][0], g->line[p + 1][1] - g->line[p][1]);
-    double walked = 0.0;
-    std::array<double, 2> middle = g->line.front();
-    for (std::size_t p = 0; p + 1 < g->line.size(); ++p) {
-      const double length = std::hypot(g->line[p + 1][0] - g->line[p][0], g->line[p + 1][1] - g->line[p][1]);
-      if (walked + length >= 0.5 * total && length > 0.0) {
-        const double t = (0.5 * total - walked) / length;
-        middle = {g->line[p][0] + t * (g->line[p + 1][0] - g->line[p][0]), g->line[p][1] + t * (g->line[p + 1][1] - g->line[p][1])};
-        break;
-      }
-      walked += length;
-    }
+    const auto middle = line_middle(g->line);
     xs.push_back(middle[0]);
     ys.push_back(middle[1]);
     counts.push_back(static_cast<int>(g->line.size()));
@@ -283,10 +309,8 @@ void write_sections_nc(const std::filesystem::path& path, const Series& series,
   nc.put(v_count, counts);
   nc.put(v_xn, xn);
   nc.put(v_yn, yn);
-  int zero = 0;
-  nc.check(nc_put_var_int(nc.id(), v_geometry, &zero), "write section_line");
-  int zero_crs = 0;
-  nc.check(nc_put_var_int(nc.id(), v_crs, &zero_crs), "write crs");
+  nc.put_scalar(v_geometry, "section_line");
+  nc.put_scalar(v_crs, "crs");
   for (const auto& [v, values] : data) nc.put(v, values);
   nc.close();
 }
@@ -339,20 +363,8 @@ void write_probes_nc(const std::filesystem::path& path, const Series& series, co
       {"eta", "water_surface_elevation", "water-surface elevation at the gauge", "", "m"},
       {"depth", "water_depth", "water depth at the gauge", "", "m"},
   };
-  std::vector<std::pair<int, std::vector<double>>> data;
-  for (const auto& sv : kVariables) {
-    bool present = false;
-    for (const Station* s : stations) present = present || s->find(sv.quantity);
-    if (!present) continue;
-    const int v = nc.var(sv.name, NC_DOUBLE, {d_station, d_time});
-    nc.text(v, "long_name", sv.long_name);
-    if (*sv.standard_name) nc.text(v, "standard_name", sv.standard_name);
-    nc.text(v, "units", units_of(stations, sv.quantity, sv.fallback_units));
-    nc.fill(v, NC_DOUBLE, kNaN);
-    nc.text(v, "coordinates", "x y z station_name");
-    nc.text(v, "grid_mapping", "crs");
-    data.emplace_back(v, instance_by_time(stations, sv.quantity, nt));
-  }
+  const auto data = define_series(nc, kVariables, stations, {d_station, d_time}, nt, "x y z station_name", "",
+                                  [](int, const SeriesVariable&) {});
   nc.end_definitions();
   nc.put(v_time, series.time);
   nc.put(v_name, name_table(names, name_width(names)));
@@ -360,8 +372,7 @@ void write_probes_nc(const std::filesystem::path& path, const Series& series, co
   nc.put(v_y, ys);
   nc.put(v_z, zs);
   nc.put(v_kind, gauge_flags);
-  int zero = 0;
-  nc.check(nc_put_var_int(nc.id(), v_crs, &zero), "write crs");
+  nc.put_scalar(v_crs, "crs");
   for (const auto& [v, values] : data) nc.put(v, values);
   nc.close();
 }
@@ -402,8 +413,7 @@ void write_maxima_nc(const std::filesystem::path& path, const mon::EnvelopeMaps&
   for (int j = 0; j < grid.ny; ++j) ys[static_cast<std::size_t>(j)] = gt[3] + (j + 0.5) * gt[5];
   nc.put(v_x, xs);
   nc.put(v_y, ys);
-  int zero = 0;
-  nc.check(nc_put_var_int(nc.id(), v_crs, &zero), "write crs");
+  nc.put_scalar(v_crs, "crs");
   for (const auto& [v, values] : data) nc.put(v, values);
   nc.close();
 }

@@ -29,7 +29,6 @@ rock through the rule that gives a mixed element one material; their sum holds w
 
     run_pipeline.py --slidewave EXE --repo SOURCE_DIR --work SCRATCH_DIR
 """
-import argparse
 import filecmp
 import json
 import os
@@ -38,6 +37,8 @@ import subprocess
 import sys
 
 import h5py
+
+from pipeline_stages import arguments, fresh_variant, stage
 
 RUNUP = "runup line on the DEM (samples where the DEM spans the highest water surface)"
 REQUIRED = ["landslide volume, mesh vs raster", "water volume, mesh vs raster",
@@ -54,11 +55,6 @@ OVERRIDES = [f"mesh.size={MESH:g}", f"mesh.part_size.landslide={MESH:g}", f"mesh
              "output.snapshot_interval=0.5", "output.raster_resolution=60"]
 
 
-def stage(exe, name, case, extra=()):
-    command = [exe, name, "--progress=never", "--overwrite", *extra, case]
-    result = subprocess.run(command, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"FAIL: {' '.join(command)} exited {result.returncode}\n{result.stdout}\n{result.stderr}")
 
 
 def check_runup_discriminates(repo, work, case_path):
@@ -134,16 +130,8 @@ def check_lake_bed_shift_discriminates(repo, work, case_path):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--slidewave", required=True)
-    p.add_argument("--repo", required=True)
-    p.add_argument("--work", required=True)
-    a = p.parse_args()
-    shutil.rmtree(a.work, ignore_errors=True)
-    os.makedirs(a.work)
-    case = os.path.join(a.work, "case.toml")
-    subprocess.run([sys.executable, os.path.join(a.repo, "scripts", "case_variant.py"),
-                    os.path.join(a.repo, "cases", "tujunga", "case.toml"), case, *OVERRIDES], check=True)
+    a = arguments()
+    case = fresh_variant(a, "tujunga", OVERRIDES)
 
     stage(a.slidewave, "prep", case)
     prep_files = ["mesh.msh", "georef.json", "prep_report.json"]

@@ -10,15 +10,15 @@ of the event, through prep, run, post and its validate.py, asserting what must a
 
     run_vajont.py --slidewave EXE --repo SOURCE_DIR --work SCRATCH_DIR
 """
-import argparse
 import json
 import os
 import shlex
-import shutil
 import subprocess
 import sys
 
 import h5py
+
+from pipeline_stages import arguments, fresh_variant, stage
 
 END_TIME = 4.0  # s: 16 steps at the demo's dt, the slide at ~10 m/s
 VOLUME_ROWS = ["volume change of water over the run (max)", "volume change of rock over the run (max)",
@@ -27,11 +27,6 @@ SPEED_ROW = "slide peak speed (90th percentile of rock nodes)"
 MIN_SPEED = 5.0  # m/s by END_TIME
 
 
-def stage(exe, name, case, extra=()):
-    command = [exe, name, "--progress=never", "--overwrite", *extra, case]
-    result = subprocess.run(command, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"FAIL: {' '.join(command)} exited {result.returncode}\n{result.stdout}\n{result.stderr}")
 
 
 def demo_overrides(repo):
@@ -43,18 +38,9 @@ def demo_overrides(repo):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--slidewave", required=True)
-    p.add_argument("--repo", required=True)
-    p.add_argument("--work", required=True)
-    a = p.parse_args()
-    shutil.rmtree(a.work, ignore_errors=True)
-    os.makedirs(a.work)
-    case = os.path.join(a.work, "case.toml")
+    a = arguments()
     overrides = [o for o in demo_overrides(a.repo) if not o.startswith("solver.threads")]
-    subprocess.run([sys.executable, os.path.join(a.repo, "scripts", "case_variant.py"),
-                    os.path.join(a.repo, "cases", "vajont", "case.toml"), case, *overrides,
-                    f"solver.end_time={END_TIME:g}", "solver.threads=1"], check=True)
+    case = fresh_variant(a, "vajont", [*overrides, f"solver.end_time={END_TIME:g}", "solver.threads=1"])
     for name in ("prep", "run", "post"):
         stage(a.slidewave, name, case)
     report = os.path.join(a.work, "out", "validation.json")

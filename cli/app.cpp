@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -101,6 +102,45 @@ int report(const formats::InputError& error) {
   return exit_code::invalid_input;
 }
 
+// A command's exit code, or the code of what it threw: 3 for bad input (every problem
+// logged), 1 for any other failure.
+template <class Command>
+int with_exit_codes(Command&& command) {
+  try {
+    return std::forward<Command>(command)();
+  } catch (const formats::InputError& e) {
+    return report(e);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return exit_code::failure;
+  } catch (...) {
+    // A library threw something that is not a std::exception: still a runtime failure.
+    spdlog::error("unexpected error (a non-standard exception)");
+    return exit_code::failure;
+  }
+}
+
+// `run`'s own options and the help on checkpoints and exit codes.
+void add_run_options(CLI::App& run, RunOptions& run_options) {
+  run.add_flag("--restart", run_options.restart,
+               "Continue from run/checkpoint.h5 instead of starting at t = 0: monitors, envelopes and snapshots "
+               "go on as if the run had never stopped (same bytes as an uninterrupted run with the same threads)");
+  run.footer(
+      "Checkpoints (run/checkpoint.h5, replaced atomically) are written every [output] checkpoint_interval of "
+      "simulated time, at the end, when the run diverges and on Ctrl-C / SIGTERM.\n"
+      "Exit codes: 0 done; 1 runtime or numerical failure (diverged: the message names the time, the worst node's "
+      "position and material, and the checkpoint holds the last good step; disk full or unwritable run/: the "
+      "message names the file, nothing is left half-written); 2 usage error; 3 invalid case or input data, or a "
+      "missing, damaged or truncated checkpoint with --restart; 130 stopped by Ctrl-C (SIGINT), 143 stopped by "
+      "SIGTERM, both after writing the checkpoint: continue with --restart. docs/restart.md has the details.");
+  run.add_option("--end-time", run_options.end_time, "Simulated time to stop at, in s (overrides [solver] end_time)")
+      ->check(CLI::PositiveNumber)
+      ->option_text("SECONDS");
+  run.add_option("--threads", run_options.threads, "Worker threads; 0 = all cores (overrides [solver] threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->option_text("N");
+}
+
 std::string version_text() {
   return std::string("slidewave ") + SLIDEWAVE_VERSION +
          "\nLicence GPL-3.0-or-later: this is free software; you are free to change and redistribute it.";
@@ -152,23 +192,7 @@ int run_command_line(int argc, char** argv) {
   RunOptions run_options;
   auto* run = add_subcommand("run", "Run the PFEM solver on build/ -> run/ (snapshots, run.xdmf, monitors, envelopes)");
   add_case_file(run);
-  run->add_flag("--restart", run_options.restart,
-                "Continue from run/checkpoint.h5 instead of starting at t = 0: monitors, envelopes and snapshots "
-                "go on as if the run had never stopped (same bytes as an uninterrupted run with the same threads)");
-  run->footer(
-      "Checkpoints (run/checkpoint.h5, replaced atomically) are written every [output] checkpoint_interval of "
-      "simulated time, at the end, when the run diverges and on Ctrl-C / SIGTERM.\n"
-      "Exit codes: 0 done; 1 runtime or numerical failure (diverged: the message names the time, the worst node's "
-      "position and material, and the checkpoint holds the last good step; disk full or unwritable run/: the "
-      "message names the file, nothing is left half-written); 2 usage error; 3 invalid case or input data, or a "
-      "missing, damaged or truncated checkpoint with --restart; 130 stopped by Ctrl-C (SIGINT), 143 stopped by "
-      "SIGTERM, both after writing the checkpoint: continue with --restart. docs/restart.md has the details.");
-  run->add_option("--end-time", run_options.end_time, "Simulated time to stop at, in s (overrides [solver] end_time)")
-      ->check(CLI::PositiveNumber)
-      ->option_text("SECONDS");
-  run->add_option("--threads", run_options.threads, "Worker threads; 0 = all cores (overrides [solver] threads)")
-      ->check(CLI::NonNegativeNumber)
-      ->option_text("N");
+  add_run_options(*run, run_options);
 
   auto* post = add_subcommand("post", "Results in run/ -> out/ (GeoTIFF maps, runup line, NetCDF sections and probes, plots)");
   add_case_file(post);
@@ -192,7 +216,7 @@ int run_command_line(int argc, char** argv) {
   set_up_logging(log_level_of(flags));
   const GlobalOptions options = global_options_of(flags);
 
-  try {
+  return with_exit_codes([&] {
     if (validate->parsed()) return cmd_validate(case_file, flags.quiet);
     if (info->parsed()) return cmd_info(info_file, info_json);
     // The stages start from a validated case: bad input is reported before any long work.
@@ -200,17 +224,8 @@ int run_command_line(int argc, char** argv) {
     if (prep->parsed()) return cmd_prep(config, options);
     if (run->parsed()) return cmd_run(config, run_options, options);
     if (post->parsed()) return cmd_post(config, options);
-  } catch (const formats::InputError& e) {
-    return report(e);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::failure;
-  } catch (...) {
-    // A library threw something that is not a std::exception: still a runtime failure.
-    spdlog::error("unexpected error (a non-standard exception)");
-    return exit_code::failure;
-  }
-  return exit_code::usage;
+    return exit_code::usage;
+  });
 }
 
 }  // namespace slidewave::cli

@@ -152,26 +152,8 @@ TEST(BadMonitorInput, SectionFileInAnotherCrsIsRefused) {
 TEST(BadMonitorInput, PostExitsWithThreeBeforeWritingAnything) {
   auto c = testing::make_case("cli");
   testing::run_synthetic(c);
-  std::ofstream(c.dir / "case.toml") << R"(
-[case]
-name = "synthetic"
-[terrain]
-dem = "dem.tif"
-failure_surface = "failure.tif"
-aoi = [385100, 3800300, 385900, 3800900]
-[mesh]
-size = 10
-[materials.water]
-model = "newtonian"
-density = 1000
-viscosity = 0.001
-[parts.water]
-material = "water"
-[solver]
-end_time = 20
-[output]
-raster_resolution = 10
-[[probes]]
+  write_case_file(c, "dem.tif", "[385100, 3800300, 385900, 3800900]");
+  std::ofstream(c.dir / "case.toml", std::ios::app) << R"([[probes]]
 name = "P1"
 x = 385470
 y = 3800600

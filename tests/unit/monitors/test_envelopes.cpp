@@ -121,6 +121,7 @@ TEST(Envelopes, IsolatedNodesAreNotWater) {
   mesh.elements.material.clear();
   EnvelopeAccumulator acc(grid_2m(), kRoles, 0.01);
   acc.accumulate(mesh, 0.0);
+  ASSERT_EQ(acc.maps().eta_max.size(), grid_2m().cell_count()) << "an empty map would pass the loop below";
   for (double v : acc.maps().eta_max) EXPECT_TRUE(std::isnan(v));
 }
 

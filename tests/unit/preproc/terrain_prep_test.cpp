@@ -258,7 +258,9 @@ TEST(TerrainChecks, EveryProblemIsReportedAtOnce) {
   t.write();
   t.config.reservoir->level = 2000.0;
   t.config.dam->footprint = t.dir / "missing.geojson";
-  EXPECT_GE(check_prep_inputs(t.config).size(), 2u);
+  // Both, in one call (a count alone would pass on two messages about either).
+  expect_problem(t, "reservoir.level", "");
+  expect_problem(t, "missing.geojson: dam.footprint", "file not found");
 }
 
 TEST(TerrainChecks, CommandLineExitsWithThree) {

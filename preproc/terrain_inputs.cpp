@@ -225,6 +225,68 @@ bool inside_rings(const std::vector<Ring>& rings, double x, double y) {
   return inside;
 }
 
+namespace {
+
+// The DEM and the slide raster each overlap the AOI (else the AOI is at fault, likely in
+// another CRS) and cover it.
+void check_rasters_cover_aoi(const formats::CaseConfig& config, GDALDataset& dem, GDALDataset& slide,
+                             const std::filesystem::path& slide_path, const std::string& slide_key,
+                             std::vector<Diagnostic>& problems) {
+  const auto& aoi = config.terrain->aoi;
+  const auto dem_extent = raster_extent(dem), slide_extent = raster_extent(slide);
+  const bool dem_meets_aoi = dem_extent[0] < aoi[2] && dem_extent[2] > aoi[0] && dem_extent[1] < aoi[3] && dem_extent[3] > aoi[1];
+  const bool slide_meets_aoi =
+      slide_extent[0] < aoi[2] && slide_extent[2] > aoi[0] && slide_extent[1] < aoi[3] && slide_extent[3] > aoi[1];
+  if (!dem_meets_aoi || !slide_meets_aoi) {
+    problems.push_back({config.case_file, 0, "terrain.aoi",
+                        fmt::format("empty intersection: AOI {} does not overlap the {} (extent {}); "
+                                    "is the AOI given in the rasters' CRS?",
+                                    extent_text(aoi), !dem_meets_aoi ? "DEM" : slide_key.substr(8),
+                                    extent_text(!dem_meets_aoi ? dem_extent : slide_extent))});
+    return;
+  }
+  if (!covers(dem_extent, aoi))
+    problems.push_back({config.terrain->dem, 0, "terrain.dem",
+                        fmt::format("does not cover the AOI {}: its extent is {}", extent_text(aoi), extent_text(dem_extent))});
+  if (!covers(slide_extent, aoi))
+    problems.push_back({slide_path, 0, slide_key,
+                        fmt::format("does not cover the AOI {}: its extent is {}", extent_text(aoi), extent_text(slide_extent))});
+}
+
+// georef.json's content: the DEM's CRS, the AOI, the local origin and the DEM cells read.
+formats::Georef georef_of(const OGRSpatialReference& dem_srs, const std::string& crs_wkt, const std::array<double, 4>& aoi,
+                          const formats::GridDefinition& dem_grid, const std::filesystem::path& dem) {
+  formats::Georef g;
+  g.crs_wkt = crs_wkt;
+  g.crs_name = dem_srs.GetName() ? dem_srs.GetName() : "";
+  const char* authority = dem_srs.GetAuthorityName(nullptr);
+  const char* code = dem_srs.GetAuthorityCode(nullptr);
+  g.epsg = authority && code && std::string(authority) == "EPSG" ? std::atoi(code) : 0;
+  g.aoi = aoi;
+  g.origin = formats::round_origin(aoi);
+  g.dem_grid = dem_grid;
+  g.dem = dem.filename().string();
+  return g;
+}
+
+// The dam's footprint rings in the DEM's CRS; none (and a problem) when a vertex lies outside the AOI.
+std::vector<Ring> dam_footprint(const formats::DamSection& dam, const OGRSpatialReference& dem_srs,
+                                const std::array<double, 4>& aoi, std::vector<Diagnostic>& problems) {
+  auto rings = read_footprint(dam.footprint, dem_srs, problems);
+  for (const auto& ring : rings)
+    for (const auto& p : ring)
+      if (p[0] <= aoi[0] || p[0] >= aoi[2] || p[1] <= aoi[1] || p[1] >= aoi[3]) {
+        problems.push_back({dam.footprint, 0, "dam.footprint",
+                            fmt::format("lies (partly) outside the AOI {}: vertex x = {:.1f}, y = {:.1f}; the dam "
+                                        "must lie inside terrain.aoi",
+                                        extent_text(aoi), p[0], p[1])});
+        return {};
+      }
+  return rings;
+}
+
+}  // namespace
+
 TerrainInputs load_terrain_inputs(const formats::CaseConfig& config, std::vector<Diagnostic>& problems) {
   GDALAllRegister();
   TerrainInputs in;
@@ -265,24 +327,7 @@ TerrainInputs load_terrain_inputs(const formats::CaseConfig& config, std::vector
     problems.push_back({terrain.dem, 0, "terrain.dem", "must be north-up (no rotation): gdalwarp it first"});
     return in;
   }
-  const auto dem_extent = raster_extent(*dem), slide_extent = raster_extent(*slide);
-  const bool dem_meets_aoi = dem_extent[0] < aoi[2] && dem_extent[2] > aoi[0] && dem_extent[1] < aoi[3] && dem_extent[3] > aoi[1];
-  const bool slide_meets_aoi =
-      slide_extent[0] < aoi[2] && slide_extent[2] > aoi[0] && slide_extent[1] < aoi[3] && slide_extent[3] > aoi[1];
-  if (!dem_meets_aoi || !slide_meets_aoi) {
-    problems.push_back({config.case_file, 0, "terrain.aoi",
-                        fmt::format("empty intersection: AOI {} does not overlap the {} (extent {}); "
-                                    "is the AOI given in the rasters' CRS?",
-                                    extent_text(aoi), !dem_meets_aoi ? "DEM" : slide_key.substr(8),
-                                    extent_text(!dem_meets_aoi ? dem_extent : slide_extent))});
-    return in;
-  }
-  if (!covers(dem_extent, aoi))
-    problems.push_back({terrain.dem, 0, "terrain.dem",
-                        fmt::format("does not cover the AOI {}: its extent is {}", extent_text(aoi), extent_text(dem_extent))});
-  if (!covers(slide_extent, aoi))
-    problems.push_back({slide_path, 0, slide_key,
-                        fmt::format("does not cover the AOI {}: its extent is {}", extent_text(aoi), extent_text(slide_extent))});
+  check_rasters_cover_aoi(config, *dem, *slide, slide_path, slide_key, problems);
   if (problems.size() > problems_before) return in;
 
   in.dem = read_dem_window(*dem, aoi);
@@ -299,35 +344,8 @@ TerrainInputs load_terrain_inputs(const formats::CaseConfig& config, std::vector
   if (thickness)
     for (std::size_t i = 0; i < in.failure.values.size(); ++i) in.failure.values[i] = in.dem.values[i] - in.failure.values[i];
 
-  auto& g = in.georef;
-  g.crs_wkt = crs_wkt;
-  g.crs_name = dem_srs->GetName() ? dem_srs->GetName() : "";
-  const char* authority = dem_srs->GetAuthorityName(nullptr);
-  const char* code = dem_srs->GetAuthorityCode(nullptr);
-  g.epsg = authority && code && std::string(authority) == "EPSG" ? std::atoi(code) : 0;
-  g.aoi = aoi;
-  g.origin = formats::round_origin(aoi);
-  g.dem_grid = in.dem.grid;
-  g.dem = terrain.dem.filename().string();
-
-  if (config.dam) {
-    in.dam = read_footprint(config.dam->footprint, *dem_srs, problems);
-    const Ring* outside_ring = nullptr;
-    std::array<double, 2> outside{};
-    for (const auto& ring : in.dam)
-      for (const auto& p : ring)
-        if (!outside_ring && (p[0] <= aoi[0] || p[0] >= aoi[2] || p[1] <= aoi[1] || p[1] >= aoi[3])) {
-          outside_ring = &ring;
-          outside = p;
-        }
-    if (outside_ring) {
-      problems.push_back({config.dam->footprint, 0, "dam.footprint",
-                          fmt::format("lies (partly) outside the AOI {}: vertex x = {:.1f}, y = {:.1f}; the dam "
-                                      "must lie inside terrain.aoi",
-                                      extent_text(aoi), outside[0], outside[1])});
-      in.dam.clear();
-    }
-  }
+  in.georef = georef_of(*dem_srs, crs_wkt, aoi, in.dem.grid, terrain.dem);
+  if (config.dam) in.dam = dam_footprint(*config.dam, *dem_srs, aoi, problems);
   return in;
 }
 

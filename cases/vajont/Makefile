@@ -34,4 +34,39 @@ NOT_RUN_paper := 10 m, about 8 times the medium's nodes: not attempted on this m
 INPUTS := ../../data/vajont/dem.tif ../../data/vajont/failure_surface.tif ../../data/vajont/dam.geojson
 VALIDATE := validate.py
 
+# A partial run, for a resolution that cannot finish here (the medium: README.md, "medium,
+# first N s"):
+#   make RES=medium THREADS=1 DT=0.2 END_TIME=30 run-partial    to 30 s of event at dt 0.2 s
+#   make RES=medium THREADS=1 DT=0.2 END_TIME=30 RESTART=1 run-partial   on from run/checkpoint.h5
+#   make RES=medium validate-partial                             the table of what it wrote
+# With END_TIME set, the variant also gets DT (the largest step: a choice for this machine, not
+# the case's; empty keeps the variant's) and a checkpoint every CHECKPOINT s of event, so that
+# a stopped run (Ctrl-C, SIGTERM) goes on with RESTART=1. The run's /usr/bin/time -v log is
+# logs/run-partial.time (run-partial-restart.time): never the stage's completion stamp
+# logs/run.time, which run-partial removes, so validate.py marks the table partial and a later
+# `make RES=...` runs the whole event again (its variant's text differs, so it re-meshes too).
+# Without END_TIME nothing here changes the stages (the demo's `make` is the same).
+DT ?=
+END_TIME ?=
+CHECKPOINT ?= 1
+RESTART ?=
+ifneq ($(END_TIME),)
+VARIANT_$(RES) += $(if $(DT),solver.dt=$(DT)) output.checkpoint_interval=$(CHECKPOINT)
+endif
+
 include ../pipeline.mk
+
+# The variant's text depends on make's variables (DT, CHECKPOINT, END_TIME's presence), not only
+# on its files: case_variant.py runs every time and rewrites the file only when the text
+# changed, so the stages re-run only when it did (after a partial run, a plain `make` goes
+# back to the variant's own dt and re-meshes; otherwise nothing re-runs).
+.PHONY: run-partial FORCE
+$(R)/case.toml: FORCE
+FORCE:
+
+run-partial: $(R)/logs/prep.time $(R)/case.toml
+	@test -n "$(END_TIME)" || { echo "run-partial: set END_TIME=SECONDS (and DT=, RESTART=1)" >&2; exit 2; }
+	rm -f $(R)/logs/run.time
+	$(TIME) $(R)/logs/run-partial$(if $(RESTART),-restart).time $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) \
+	  $(if $(THREADS),--threads $(THREADS)) $(if $(RESTART),--restart) --end-time $(END_TIME) \
+	  $(RUN_FLAGS) $(R)/case.toml

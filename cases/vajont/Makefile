@@ -28,9 +28,9 @@ VARIANT_demo := mesh.size=60 mesh.part_size.landslide=60 mesh.part_size.water=60
 VARIANT_medium :=
 VARIANT_paper := mesh.size=10 mesh.part_size.landslide=10 mesh.part_size.water=10 \
   mesh.part_size.terrain=20 solver.dt=0.02 output.raster_resolution=10 output.snapshot_interval=2
-# Why `make validate` at the top does not run these (measured with the solver of commit ec782af, one thread):
-NOT_RUN_medium := 20 m, 52 388 nodes: the first 2 steps (0.1 s of event) took 82 s of CPU and 1.45 GB, so the 100 s (2 000 steps at dt = 0.05 s) would take about 20 h of CPU on this machine
-NOT_RUN_paper := 10 m, about 8 times the medium's nodes: not attempted on this machine (the medium already needs about 20 h)
+# Why `make validate` at the top does not run these (measured with one thread):
+NOT_RUN_medium := 20 m, 52 794 nodes: a step with one thread costs ~25 s of CPU at dt = 0.05 s and 46-70 s at 0.2 s (0.4 GB; main 38ecf77), so the 100 s would take 6-14 h of CPU on this machine (README.md: the medium's first seconds, make RES=medium run-partial)
+NOT_RUN_paper := 10 m, about 8 times the medium's nodes: not attempted on this machine (the medium already needs 6-14 h of CPU)
 INPUTS := ../../data/vajont/dem.tif ../../data/vajont/failure_surface.tif ../../data/vajont/dam.geojson
 VALIDATE := validate.py
 

@@ -1,5 +1,7 @@
 #include "solver/linalg/sparse_pattern.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -196,7 +198,12 @@ void AssemblyPattern<NPE>::gather(const double* element_values, int first, int l
   const auto& node_local = connectivity_->node_local;
   const auto& element_offsets = connectivity_->element_offsets;
   const std::int32_t* slots = sorted_storage() ? connectivity_->element_slot.data() : nullptr;
-#pragma omp parallel for schedule(static)
+  // Rows in chunks taken on demand: a range of elements (sorted storage) touches the nodes of
+  // one region of the mesh, which a static split by node number gives mostly to one thread
+  // (measured in bench/solver/README.md, session 8). Each row is summed alone: the split
+  // does not change the values.
+  const int chunk = std::max(64, n_nodes_ / (16 * std::max(1, omp_get_max_threads())));
+#pragma omp parallel for schedule(dynamic, chunk)
   for (int a = 0; a < n_nodes_; ++a) {
     const int first_row = row_start_[a];
     const int row_length = row_length_[a];

@@ -349,8 +349,10 @@ solver::TimeSettings time_settings(const formats::SolverSection& s, const RunOpt
   time.remap_frictional_only = s.remesh_momentum == "slides";
   // cli/main.cpp sets PASSIVE unless the user chose: a library caller may have left it unset.
   const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
-  spdlog::info("run: {} threads (0: all cores), OMP_WAIT_POLICY={}", time.threads,
-               wait_policy ? wait_policy : "unset (OpenMP threads spin while they wait)");
+  const char* spin_count = std::getenv("GOMP_SPINCOUNT");
+  spdlog::info("run: {} threads (0: all cores), OMP_WAIT_POLICY={}{}{}", time.threads,
+               wait_policy ? wait_policy : "unset (OpenMP threads spin while they wait)",
+               spin_count ? ", GOMP_SPINCOUNT=" : "", spin_count ? spin_count : "");
   return time;
 }
 

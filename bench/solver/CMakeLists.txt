@@ -7,3 +7,8 @@ target_include_directories(bench_solver PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit
 # The AMG-CG solve alone (set-up and solve, per thread count): bench_amg.cpp.
 add_executable(bench_amg bench_amg.cpp)
 target_link_libraries(bench_amg PRIVATE slidewave_solver slidewave_warnings)
+
+# LD_PRELOAD library timing every OpenMP region by each thread's CPU (omp_regions.cpp): the
+# 2-thread critical path on a loaded machine.
+add_library(omp_regions MODULE omp_regions.cpp)
+target_link_libraries(omp_regions PRIVATE OpenMP::OpenMP_CXX slidewave_warnings ${CMAKE_DL_LIBS})

@@ -108,6 +108,7 @@ class EigenCg final : public LinearSolver {
     stats.success = cg_.info() == Eigen::Success;
     return stats;
   }
+  void set_tolerance(double tolerance) override { cg_.setTolerance(tolerance); }
   std::string name() const override { return name_; }
 
  private:
@@ -182,6 +183,7 @@ class Cholmod final : public LinearSolver {
     stats.success = solver_->info() == Eigen::Success;
     return stats;
   }
+  void set_tolerance(double tolerance) override { settings_.tolerance = tolerance; }
   std::string name() const override { return "cholmod"; }
 
  private:
@@ -271,6 +273,7 @@ class AmgCg final : public LinearSolver {
     rebuild_ = stats.iterations > 2 * fresh_iterations_ + 4;
     return stats;
   }
+  void set_tolerance(double tolerance) override { settings_.tolerance = tolerance; }
   std::string name() const override { return "cg_amg"; }
 
  private:
@@ -314,6 +317,10 @@ class SizeChosen final : public LinearSolver {
   SolveStats solve(const Vector& rhs, Vector& solution) override { return chosen_->solve(rhs, solution); }
   void release() override {
     if (chosen_) chosen_->release();
+  }
+  void set_tolerance(double tolerance) override {
+    settings_.tolerance = tolerance;
+    if (chosen_) chosen_->set_tolerance(tolerance);
   }
   std::string name() const override { return chosen_ ? "auto (" + chosen_->name() + ")" : "auto"; }
 

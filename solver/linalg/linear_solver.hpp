@@ -71,6 +71,10 @@ class LinearSolver {
   // before a new mesh's arrays are allocated, so that the old factor (at 11k 3D nodes, 172 MB
   // for K) is not alive next to them and the remesher's triangulation (bench/solver/README.md).
   virtual void release() {}
+  // The relative residual of the next solves (iterative backends and the kept CHOLMOD
+  // factor's CG; an exact direct solve ignores it): the scheme loosens it when the
+  // nonlinear iteration's own increment is far above its tolerance (two_step_scheme.cpp).
+  virtual void set_tolerance(double /*tolerance*/) {}
   virtual std::string name() const = 0;
 };
 

@@ -769,6 +769,20 @@ void TwoStepScheme<Dim>::prescribe_slaved_velocities(ParticleMesh<Dim>& mesh) co
   }
 }
 
+// The relative residual of K's solve at a nonlinear iteration (adaptive_momentum_tolerance):
+// the increment's error, about that times |dv|, need only stay a tenth of what the stop
+// test allows, 0.1 e_v max(|v|, v_floor), so it is that over the last increment |dv_prev|
+// (the next one is smaller while the iteration contracts), never tighter than the solver's
+// own tolerance nor looser than max_adaptive_tolerance. The first iteration keeps the
+// solver's.
+template <int Dim>
+double TwoStepScheme<Dim>::momentum_tolerance(int iteration, double previous_increment, double previous_scale) const {
+  const double base = settings_.momentum_solver.tolerance;
+  if (iteration == 1 || !(previous_increment > 0.0)) return base;
+  const double wanted = 0.1 * settings_.velocity_tolerance * previous_scale / previous_increment;
+  return std::clamp(wanted, base, std::max(base, settings_.max_adaptive_tolerance));
+}
+
 template <int Dim>
 StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt) {
   auto& w = *work_;
@@ -805,6 +819,7 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
   w.p.resize(n_active);
   for (int k = 0; k < n_active; ++k) w.p[k] = nodes.p[static_cast<std::size_t>(w.active_nodes[k])];
   w.dv.setZero(n_active * Dim);
+  double previous_increment = 0.0, previous_scale = 0.0;  // |dv| and the e_v scale of the last iteration
 
   for (int iteration = 1; iteration <= settings_.max_iterations; ++iteration) {
     stats.iterations = iteration;
@@ -826,8 +841,11 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
       w.momentum_solver->factorize(w.K);
       stats.momentum_factorize_seconds += seconds_since(factorize_start);
     }
+    if (settings_.adaptive_momentum_tolerance)
+      w.momentum_solver->set_tolerance(momentum_tolerance(iteration, previous_increment, previous_scale));
     w.dv.setZero();
     const auto momentum = w.momentum_solver->solve(w.R, w.dv);
+    previous_increment = w.dv.norm();
     stats.momentum_solver_iterations += momentum.iterations;
     stats.momentum_solve_seconds += seconds_since(start);
 
@@ -872,7 +890,8 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     w.p = p_new;
     for (int k = 0; k < n_active; ++k) nodes.p[static_cast<std::size_t>(w.active_nodes[k])] = w.p[k];
 
-    stats.velocity_error = std::sqrt(dv_norm2) / std::max(std::sqrt(v_norm2), v_floor);
+    previous_scale = std::max(std::sqrt(v_norm2), v_floor);
+    stats.velocity_error = std::sqrt(dv_norm2) / previous_scale;
     stats.pressure_error = dp_norm / std::max(p_norm, p_floor);
     stats.finite = std::isfinite(stats.velocity_error) && std::isfinite(stats.pressure_error) &&
                    momentum.success && pressure.success;

@@ -95,6 +95,14 @@ struct SchemeSettings {
   // assembled element is kept whole. Measured when set_mesh is called (the remeshed step
   // start), for the whole step.
   bool exclude_slivers = true;
+  // K's iterative solve to a relative residual that loosens as the nonlinear iteration
+  // converges (two_step_scheme.cpp, momentum_tolerance; an inexact Newton's forcing term):
+  // the increment is solved from zero every iteration, so a fixed relative residual asks the
+  // same decades of CG on the last, tiny increments as on the first. Measured on the Vajont
+  // medium (52.8k nodes, rock at up to ~1e9 Pa s, Jacobi-CG): see cases/vajont/README.md.
+  // Direct solves (cholmod) are exact and unaffected.
+  bool adaptive_momentum_tolerance = true;
+  double max_adaptive_tolerance = 1.0e-2;
   linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
 };
@@ -160,6 +168,7 @@ class TwoStepScheme {
   void update_positions(ParticleMesh<Dim>& mesh, double dt) const;
   void mark_excluded_slivers(const ParticleMesh<Dim>& mesh);
   void prescribe_slaved_velocities(ParticleMesh<Dim>& mesh) const;
+  double momentum_tolerance(int iteration, double previous_increment, double previous_scale) const;
   linalg::Vector accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration);
 
   MaterialTable materials_;

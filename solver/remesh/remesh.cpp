@@ -136,6 +136,88 @@ bool inside_walls(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 
   return true;
 }
 
+// Whether point c lies in the simplex p (barycentric coordinates >= -tolerance).
+template <int Dim>
+bool contains(const std::array<Vec<Dim>, Dim + 1>& p, const Vec<Dim>& c) {
+  const double whole = simplex_measure<Dim>(p);
+  if (whole == 0.0) return false;
+  for (int k = 0; k <= Dim; ++k) {
+    auto q = p;
+    q[static_cast<std::size_t>(k)] = c;
+    if (simplex_measure<Dim>(q) / whole < -1e-12) return false;
+  }
+  return true;
+}
+
+// The domain of the previous mesh with its nodes where the step moved them, by the previous
+// node numbers (ParticleMesh::previous_node), for the new wall cells' test (remesh.hpp,
+// "Walls"). Empty without a previous mesh the remesher built (boundary faces).
+template <int Dim>
+class PreviousDomain {
+ public:
+  PreviousDomain() = default;
+  explicit PreviousDomain(const ParticleMesh<Dim>& mesh) {
+    const std::size_t n = mesh.nodes.size();
+    if (mesh.boundary.size() == 0) return;
+    for (const auto& element : mesh.elements.nodes)
+      for (const auto i : element)
+        if (i < 0 || static_cast<std::size_t>(i) >= n) return;  // not this cloud's mesh
+    start_.assign(n + 1, 0);
+    simplex_.reserve(mesh.elements.size());
+    for (const auto& element : mesh.elements.nodes) {
+      simplex_.push_back(positions(mesh.nodes, element));
+      for (const auto i : element) ++start_[static_cast<std::size_t>(i) + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
+    around_.resize(start_[n]);
+    auto fill = start_;
+    for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+      for (const auto i : mesh.elements.nodes[e]) around_[fill[static_cast<std::size_t>(i)]++] = static_cast<std::int32_t>(e);
+  }
+  bool known() const { return !simplex_.empty(); }
+  // Whether point c lies in a previous element around the previous node `node` (-1: none).
+  bool covers(std::int32_t node, const Vec<Dim>& c) const {
+    const auto i = static_cast<std::size_t>(node);
+    if (node < 0 || i + 1 >= start_.size()) return false;
+    for (std::size_t k = start_[i]; k < start_[i + 1]; ++k)
+      if (contains<Dim>(simplex_[static_cast<std::size_t>(around_[k])], c)) return true;
+    return false;
+  }
+
+ private:
+  std::vector<std::array<Vec<Dim>, Dim + 1>> simplex_;  // the previous elements, at the moved nodes
+  std::vector<std::size_t> start_;                     // previous node -> its elements (compressed rows)
+  std::vector<std::int32_t> around_;
+};
+
+// A cell joining fluid nodes to rigid nodes that the previous mesh did not cover (its
+// centroid in none of the previous elements around its nodes) and whose fluid nodes do not
+// touch its rigid nodes (none closer than `touch` times the rigid node's h): the alpha shape
+// bridging the water's surface to the wall nodes ahead of or above it, volume that the
+// step's mesh did not hold (remesh.hpp, "Walls"). A reconnection inside the previous domain
+// passes, and so does a flow that reaches a wall.
+template <int Dim>
+bool bridges_to_walls(const Nodes<Dim>& nodes, const PreviousDomain<Dim>& domain, const std::vector<std::int32_t>& origin,
+                      const std::array<std::int32_t, Dim + 1>& ids, const std::array<Vec<Dim>, Dim + 1>& p, double touch) {
+  if (!domain.known() || std::none_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
+    return false;
+  const Vec<Dim> c = centroid<Dim>(p);
+  for (const auto i : ids)
+    if (static_cast<std::size_t>(i) < origin.size() && domain.covers(origin[static_cast<std::size_t>(i)], c)) return false;
+  for (const auto wall : ids) {
+    const auto w = static_cast<std::size_t>(wall);
+    if (!is_rigid(nodes.kind[w])) continue;
+    const double reach = touch * nodes.h[w];
+    for (const auto fluid : ids) {
+      const auto f = static_cast<std::size_t>(fluid);
+      if (is_rigid(nodes.kind[f])) continue;
+      const auto d = sub(nodes.x[f], nodes.x[w]);
+      if (dot(d, d) < reach * reach) return false;  // the fluid touches this wall node: contact
+    }
+  }
+  return true;
+}
+
 // Which rigid nodes are wet: those in an element of the previous mesh (see remesh.hpp,
 // "Wetting"). Without a previous mesh (a first build from nodes only) every wall counts as wet.
 class WetWalls {
@@ -273,9 +355,9 @@ void drop_surface_slivers(Triangulation<Dim>& t, const Nodes<Dim>& nodes, Remesh
 // side of its nodes' wall normals, and is connected to a kept simplex that has a fluid node
 // through at most wedge_layers such wedges: wetted wall corners are water, dry ones are not.
 template <int Dim>
-void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls& wet, const RemeshSettings& settings,
-                  RemeshStats& stats) {
-  stats.dropped_alpha = stats.dropped_rigid = stats.dropped_dry = 0;
+void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls& wet, const PreviousDomain<Dim>& domain,
+                  const std::vector<std::int32_t>& origin, const RemeshSettings& settings, RemeshStats& stats) {
+  stats.dropped_alpha = stats.dropped_rigid = stats.dropped_dry = stats.dropped_bridges = 0;
   // Each cell's status depends on its own nodes only: the cells on all threads (the handles
   // first gathered in iteration order; CGAL's container has no random access). The later
   // passes read the neighbours' statuses and stay serial.
@@ -283,8 +365,8 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
   cells.reserve(Cgal<Dim>::cell_count(t));
   for (auto c : Cgal<Dim>::cells(t)) cells.push_back(c);
   const auto count = static_cast<std::ptrdiff_t>(cells.size());
-  std::size_t dropped_alpha = 0, dropped_dry = 0;
-#pragma omp parallel for schedule(static) reduction(+ : dropped_alpha, dropped_dry)
+  std::size_t dropped_alpha = 0, dropped_dry = 0, dropped_bridges = 0;
+#pragma omp parallel for schedule(static) reduction(+ : dropped_alpha, dropped_dry, dropped_bridges)
   for (std::ptrdiff_t k = 0; k < count; ++k) {
     const auto c = cells[static_cast<std::size_t>(k)];
     const auto ids = cell_nodes<Dim>(c);
@@ -301,12 +383,16 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
     } else if (spans_air_to_dry_wall<Dim>(nodes, wet, ids, settings.wall_contact_distance)) {
       c->info() = no_index;
       ++dropped_dry;
+    } else if (bridges_to_walls<Dim>(nodes, domain, origin, ids, p, settings.wall_touch_distance)) {
+      c->info() = no_index;
+      ++dropped_bridges;
     } else {
       c->info() = status_fluid;
     }
   }
   stats.dropped_alpha = dropped_alpha;
   stats.dropped_dry = dropped_dry;
+  stats.dropped_bridges = dropped_bridges;
   // Wedges are kept layer by layer from the fluid cells, so a wedge reached in layer l has a
   // path of at most l wedges to the water. Statuses of layer l: status_wedge_kept - l.
   const auto kept_before = [](std::int32_t status, int layer) {
@@ -791,19 +877,6 @@ void renumber_previous(PreviousMesh<Dim>& previous, const std::vector<std::int32
   }
   previous.elements.resize(w);
   previous.material.resize(w);
-}
-
-// Whether point c lies in the simplex p (barycentric coordinates >= -tolerance).
-template <int Dim>
-bool contains(const std::array<Vec<Dim>, Dim + 1>& p, const Vec<Dim>& c) {
-  const double whole = simplex_measure<Dim>(p);
-  if (whole == 0.0) return false;
-  for (int k = 0; k <= Dim; ++k) {
-    auto q = p;
-    q[static_cast<std::size_t>(k)] = c;
-    if (simplex_measure<Dim>(q) / whole < -1e-12) return false;
-  }
-  return true;
 }
 
 // Element materials from the previous mesh (several materials only; see remesh.hpp): an
@@ -1363,6 +1436,8 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   const bool interfaces = settings.balance_materials && !previous.elements.empty();
   const std::vector<double> transfer = interfaces ? step_transfer(mesh, buckets) : std::vector<double>{};
   WetWalls wet = settings.wall_contact_distance > 0.0 ? wet_walls(mesh) : WetWalls{};
+  // The previous mesh's domain, before the node management renumbers its nodes (remesh.hpp, "Walls").
+  const PreviousDomain<Dim> domain = settings.wall_touch_distance > 0.0 ? PreviousDomain<Dim>(mesh) : PreviousDomain<Dim>{};
   // The input mesh's wall faces, indexed once for the insertion and the volume correction.
   const WallContact<Dim> walls(mesh.walls);
   // Every node's number in the mesh handed in (ParticleMesh::previous_node), through the
@@ -1390,7 +1465,7 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   wet.renumber(new_index, mesh.nodes.size());
   follow(new_index);
   mesh.previous_node = std::move(origin);
-  filter_cells<Dim>(t, mesh.nodes, wet, settings, stats);
+  filter_cells<Dim>(t, mesh.nodes, wet, domain, mesh.previous_node, settings, stats);
   extract<Dim>(t, mesh, stats);
   std::vector<double> uncovered(buckets, 0.0);
   if (!previous.elements.empty()) uncovered = transfer_materials(mesh, previous, buckets, stats);

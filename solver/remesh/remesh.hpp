@@ -29,6 +29,26 @@
 // coarse or uneven nodes, and dropped it would open a free surface on the wall under water.
 // Without a previous mesh (a first build from nodes only) every wall node counts as wet.
 //
+// Walls (RemeshSettings::wall_touch_distance, on by default): the alpha shape of the moved
+// nodes also bridges the water's surface to wall nodes it has not reached, wet or dry: the
+// floor nodes ahead of a front, the side-wall nodes above a tongue. Each remesh then held
+// more than the step's mesh, and the volume correction took it back from the whole free
+// surface: measured on cases/dambreak-3d at a/10 (main 38ecf77, the nodes' shares of the
+// elements binned by h, summed over the remeshes to T = 3), the rebuilds made +17 % of the
+// water, +14 % of it in the layer of elements at the walls (side walls +8 %, floor +7.6 %),
+// and the correction took 14.5 % from the surface away from the walls: water moved from the
+// tongue's top into slow wall layers, the strips next to the side walls 8-15 % behind the
+// middle. So a cell with rigid nodes whose centroid lies in none of the previous elements
+// around its nodes (the previous mesh at the moved nodes, before node management) is kept
+// only where one of its fluid nodes touches one of its rigid nodes (closer than
+// wall_touch_distance times that node's h: 0.6, as the wetting rule): reconnection inside
+// the previous domain passes, a flow that reaches a wall wets it, and the contact line
+// follows the fluid's nodes instead of running ahead of them. Measured (dambreak-3d medium,
+// until T = 3): rebuilds +20.4 -> +1.0 % of the water (2D at a/10: +5.6 -> +1.5 %), the
+// strips across the tank even (T = 1.5: within 6 % of each other, were 15 %). Where water
+// leaves a wall the stretched cells still go by the alpha test, so a contact line that only
+// recedes loses a wedge per wall node (tests/unit/remesh/test_remesh_contact_line.cpp).
+//
 // Mesh quality (RemeshSettings::manage_nodes): nodes move with the flow, so they bunch up
 // where the flow converges and spread where it stretches. Decided on the mesh of the
 // previous step (mesh.elements and the flags of the last remesh, with the nodes where the
@@ -175,6 +195,10 @@ struct RemeshSettings {
   // (every wall node counts as wet), as the lab cases were measured (case key
   // solver.wall_contact_distance).
   double wall_contact_distance = 0.0;
+  // New wall cells (see "Walls"): a cell joining fluid to rigid nodes outside the previous
+  // mesh's domain is kept only where one of its fluid nodes comes closer than this times the
+  // rigid node's h to one of its rigid nodes; 0 turns the rule off (the alpha shape alone).
+  double wall_touch_distance = 0.6;
   bool balance_materials = true;      // balance each material's volume across material interfaces (see above)
   // Absolute targets of the volume correction, by material index (case key
   // solver.volume_reference = "initial"): when given (> 0 for a material), that material is
@@ -191,6 +215,7 @@ struct RemeshStats {
   std::size_t dropped_alpha = 0;      // removed by the alpha criterion
   std::size_t dropped_rigid = 0;      // made only of rigid nodes
   std::size_t dropped_dry = 0;        // joining fluid to a dry wall node it does not touch (wetting)
+  std::size_t dropped_bridges = 0;    // joining fluid to wall nodes outside the previous domain (Walls)
   std::size_t dropped_slivers = 0;    // flat slivers on the boundary (see "Slivers")
   std::size_t slivers = 0;            // flat slivers kept inside the mesh, after the correction
   std::size_t boundary_faces = 0;

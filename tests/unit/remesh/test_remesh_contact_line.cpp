@@ -8,6 +8,7 @@
 // 10 cells per column width: 0.52 a of the 0.74 a the front advanced by T = 1.2 came from
 // such nodes) and up a side wall (water climbing the walls of a tank).
 #include "solver/remesh/remesh.hpp"
+#include "solver/mesh/measures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,48 @@ TEST(RemeshContactLine, RemeshingWaterAtRestDoesNotMoveItsFrontAlongTheFloor) {
 
 TEST(RemeshContactLine, RemeshingWaterAtRestDoesNotClimbAWall) {
   expect_edge_at_rest({0.0, 1.0}, {1.0, 0.0}, "side wall");
+}
+
+}  // namespace
+}  // namespace slidewave
+
+namespace slidewave {
+namespace {
+
+// What the remeshes make at a moving contact line (RemeshSettings::wall_touch_distance,
+// remesh.hpp "Walls"): the block of water above slides along the floor by a quarter of h
+// between two remeshes (the rows of a flow over a floor move so), twelve times, the volume
+// correction off. The alpha shape joins the front's lowest node to the floor node ahead of
+// it (0.58 h ahead at the start) as it draws near: a wedge of the previous mesh's outside
+// made water (2.2% of the block, once per h travelled), which the correction would then take
+// from the whole free surface. Returns the volume the rebuilds added, summed over those that
+// added (what the correction has to take back), over the block's volume.
+double rebuild_gains(double touch) {
+  const double h = 0.01;
+  auto mesh = block_on_wall(h, 8, 3, {1.0, 0.0}, {0.0, 1.0});
+  solver::RemeshSettings settings;
+  settings.conserve_volume = false;
+  settings.wall_touch_distance = touch;
+  solver::remesh(mesh, settings);
+  const double volume0 = solver::measure_per_material(mesh)[0];
+  double gains = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
+      if (mesh.nodes.kind[i] == NodeKind::fluid) mesh.nodes.x[i][0] += 0.25 * h;
+    const auto stats = solver::remesh(mesh, settings);
+    gains += std::max(0.0, stats.volume_rebuilt - stats.volume_before) / volume0;
+  }
+  return gains;
+}
+
+TEST(RemeshContactLine, AFrontSlidingAlongTheFloorDoesNotMakeWaterAheadOfIt) {
+  // Measured: 6.6% without the rule (three wedges ahead of the front), 1.1% with it (a cell
+  // dropped at the front when it left the previous domain, back at the next remesh when its
+  // centroid was inside again). The rear, where the block leaves the floor, loses 2.2% per h
+  // with or without the rule (the stretched cells go by the alpha test).
+  EXPECT_GT(rebuild_gains(0.0), 0.05) << "without the rule the wedges ahead are water (the test's premise)";
+  EXPECT_LT(rebuild_gains(solver::RemeshSettings{}.wall_touch_distance), 0.015)
+      << "the rebuilds made water outside the previous mesh at the floor, where no fluid node touches it";
 }
 
 }  // namespace

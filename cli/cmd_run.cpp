@@ -406,6 +406,7 @@ RemeshStep<Dim> remesh_step(const formats::CaseConfig& config, const formats::Ms
   RemeshStep<Dim> step;
   step.settings.alpha = config.solver.alpha;
   step.settings.wall_contact_distance = config.solver.wall_contact_distance;
+  step.settings.wall_touch_distance = config.solver.wall_touch_distance;
   // Lab cases: the first remesh of prep's part elements is corrected to their volume per
   // material (RemeshSettings::initial_volume). Prep meshed the experiment's fluid body,
   // while the first Delaunay domain of its nodes adds the wedges from the free surface to

@@ -77,6 +77,7 @@ struct SolverSection {
   double cfl = 0.5;                 // node displacement per step / local mesh size
   double alpha = 1.3;               // alpha-shape parameter (times the mean element size)
   double wall_contact_distance = 0; // wetting of dry walls (times the wall node's h); 0: off
+  double wall_touch_distance = 0;   // new wall cells outside the previous domain need this touch (times h); 0: off
   // Target of the remesher's volume correction: "previous" (the mesh of the previous step: the
   // scheme's own volume error stays) or "initial" (each material's volume at t = 0 minus what
   // left the domain: the scheme's error is given back too). solver/remesh/remesh.hpp.

@@ -679,6 +679,7 @@ void read_solver(Table& top, CaseConfig& config, int dimension) {
   s.cfl = table->number("cfl", s.cfl, positive);
   s.alpha = table->number("alpha", s.alpha, positive);
   s.wall_contact_distance = table->number("wall_contact_distance", s.wall_contact_distance, non_negative);
+  s.wall_touch_distance = table->number("wall_touch_distance", s.wall_touch_distance, non_negative);
   if (const auto reference = table->string("volume_reference")) {
     if (*reference == "previous" || *reference == "initial")
       s.volume_reference = *reference;

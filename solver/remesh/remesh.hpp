@@ -29,7 +29,7 @@
 // coarse or uneven nodes, and dropped it would open a free surface on the wall under water.
 // Without a previous mesh (a first build from nodes only) every wall node counts as wet.
 //
-// Walls (RemeshSettings::wall_touch_distance, on by default): the alpha shape of the moved
+// Walls (RemeshSettings::wall_touch_distance, off by default): the alpha shape of the moved
 // nodes also bridges the water's surface to wall nodes it has not reached, wet or dry: the
 // floor nodes ahead of a front, the side-wall nodes above a tongue. Each remesh then held
 // more than the step's mesh, and the volume correction took it back from the whole free
@@ -197,8 +197,11 @@ struct RemeshSettings {
   double wall_contact_distance = 0.0;
   // New wall cells (see "Walls"): a cell joining fluid to rigid nodes outside the previous
   // mesh's domain is kept only where one of its fluid nodes comes closer than this times the
-  // rigid node's h to one of its rigid nodes; 0 turns the rule off (the alpha shape alone).
-  double wall_touch_distance = 0.6;
+  // rigid node's h to one of its rigid nodes (0.6 where used); 0, the default, turns the rule
+  // off (the alpha shape alone; case key solver.wall_touch_distance): on every case it moved
+  // the slides of fritz-2d and rzadkiewicz-3d, the narrow slip channel and the restart's
+  // open flume out of their bounds (ctest, session 8).
+  double wall_touch_distance = 0.0;
   bool balance_materials = true;      // balance each material's volume across material interfaces (see above)
   // Absolute targets of the volume correction, by material index (case key
   // solver.volume_reference = "initial"): when given (> 0 for a material), that material is

@@ -415,6 +415,17 @@ TEST(CaseFile, TheRemeshMomentumIsLocalSlidesOrOff) {
             "slides");
 }
 
+// wall_touch_distance (the remesher's new wall cells, off by default): a number >= 0.
+TEST(CaseFile, TheWallTouchDistanceIsANonNegativeNumber) {
+  TestFolder folder;
+  write_inputs(folder);
+  EXPECT_EQ(load_case(folder.write("default.toml", flume_case("default", "", ""))).solver.wall_touch_distance, 0.0);
+  EXPECT_EQ(load_case(folder.write("on.toml", flume_case("on", "", "wall_touch_distance = 0.6\n"))).solver.wall_touch_distance, 0.6);
+  const auto problems = problems_of(folder.write("bad.toml", flume_case("bad", "", "wall_touch_distance = -0.6\n")));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].key, "solver.wall_touch_distance");
+}
+
 // pore_fluid names the fluid in a frictional slide's pores: another material of the case, a
 // Newtonian one. Anything else is a problem at the key (exit 3 before any work).
 TEST(CaseFile, APoreFluidIsAnotherNewtonianMaterialOfTheCase) {

@@ -127,7 +127,7 @@ TEST(RemeshContactLine, AFrontSlidingAlongTheFloorDoesNotMakeWaterAheadOfIt) {
   // centroid was inside again). The rear, where the block leaves the floor, loses 2.2% per h
   // with or without the rule (the stretched cells go by the alpha test).
   EXPECT_GT(rebuild_gains(0.0), 0.05) << "without the rule the wedges ahead are water (the test's premise)";
-  EXPECT_LT(rebuild_gains(solver::RemeshSettings{}.wall_touch_distance), 0.015)
+  EXPECT_LT(rebuild_gains(0.6), 0.015)
       << "the rebuilds made water outside the previous mesh at the floor, where no fluid node touches it";
 }
 

@@ -192,6 +192,17 @@ std::size_t WallContact<Dim>::keep_on_fluid_side(const std::vector<Vec<Dim>>& fr
 }
 
 template <int Dim>
+bool WallContact<Dim>::first_crossing(const Vec<Dim>& from, const Vec<Dim>& to, Vec<Dim>& unit_normal,
+                                      double& start_distance) const {
+  if (faces_.empty()) return false;
+  const Hit hit = first_crossing(from, to);
+  if (!(hit.t <= 1.0)) return false;
+  unit_normal = hit.unit_normal;
+  start_distance = hit.start_distance;
+  return true;
+}
+
+template <int Dim>
 double WallContact<Dim>::admissible_length(const Vec<Dim>& from, const Vec<Dim>& direction, double length, double gap) const {
   if (faces_.empty() || !(length > 0.0)) return std::max(length, 0.0);
   const Hit hit = first_crossing(from, add(from, scale(direction, length)));

@@ -49,6 +49,11 @@ class WallContact {
   // volume correction): it is bounded, nothing is put back.
   double admissible_length(const Vec<Dim>& from, const Vec<Dim>& direction, double length, double gap) const;
 
+  // The first wall face the path from `from` to `to` crosses, for a caller that stops the
+  // motion itself (the scheme's contact within its step, two_step_scheme.cpp): whether there
+  // is one, its unit normal towards the side of `from`, and the distance of `from` off its plane.
+  bool first_crossing(const Vec<Dim>& from, const Vec<Dim>& to, Vec<Dim>& unit_normal, double& start_distance) const;
+
   // Distance off the face, in units of the node's h, at which a stopped node is put.
   double clearance = 0.05;
 

@@ -21,8 +21,10 @@ double seconds_since(Clock::time_point start) {
 }
 
 // How a node's velocity is constrained (see the header: projection P). `slaved`: a free-slip
-// node of a lid, whose velocity is prescribed from the fluid around it (set_mesh).
-enum class Constraint : std::uint8_t { free, fixed, normal, slaved };
+// node of a lid, whose velocity is prescribed from the fluid around it (set_mesh). `contact`:
+// a fluid node whose path of the step reached a wall face, its velocity towards the wall
+// prescribed for the rest of the step (stop_at_walls), the rest free.
+enum class Constraint : std::uint8_t { free, fixed, normal, slaved, contact };
 
 }  // namespace
 
@@ -38,6 +40,10 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<double> pore_pressure;                 // p_w of each element (materials/pore_pressure.hpp)
   PorePressureWorkspace<Dim> pore_work;              // its column index, reused between assemblies
   std::vector<Constraint> constraint;                // per node
+  // The normal of P per node: the rigid nodes' (Nodes::normal), a contact node's wall face's.
+  std::vector<Vec<Dim>> constraint_normal;
+  std::vector<std::int32_t> contact_nodes;           // stopped at a wall in this step (stop_at_walls)
+  std::vector<std::int32_t> contact_faces;           // open faces closed in this step (close_contact_faces)
   // Slaved slip nodes and, for each, the fluid nodes of its elements (CSR).
   std::vector<std::int32_t> slaved_nodes, slaved_offsets, slaved_fluid;
   std::vector<std::uint8_t> open_face;  // per boundary face: gets the free-surface condition
@@ -283,6 +289,9 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
     }
   }
   w.constraint.assign(n, Constraint::free);
+  w.constraint_normal = nodes.normal;
+  w.contact_nodes.clear();
+  w.contact_faces.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (nodes.kind[i] == NodeKind::rigid_noslip) w.constraint[i] = Constraint::fixed;
     if (nodes.kind[i] == NodeKind::rigid_slip) w.constraint[i] = Constraint::normal;
@@ -357,7 +366,7 @@ static fem::Tensor<Dim> projector(Constraint c, const Vec<Dim>& normal) {
   for (int i = 0; i < Dim; ++i)
     for (int j = 0; j < Dim; ++j) {
       if (c == Constraint::free) P[i][j] = i == j ? 1.0 : 0.0;  // slaved: prescribed, P = 0
-      else if (c == Constraint::normal) P[i][j] = (i == j ? 1.0 : 0.0) - normal[i] * normal[j];
+      else if (c == Constraint::normal || c == Constraint::contact) P[i][j] = (i == j ? 1.0 : 0.0) - normal[i] * normal[j];
       else P[i][j] = 0.0;
     }
   return P;
@@ -485,7 +494,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
         // pressure's force balances (see sliver_pressure_force); a rounding of the node's mass.
         const double density = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])].density;
         w.element_mass[e] = density * fem::signed_volume<Dim>(x) / npe;
-        project_constraints<Dim>(element, w.constraint, nodes.normal, Ke, Re);
+        project_constraints<Dim>(element, w.constraint, w.constraint_normal, Ke, Re);
         continue;
       }
       w.element_ok[e] = 1;
@@ -515,7 +524,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
       fem::momentum_element<Dim>(g, L, p_mean, mu, bulk_tangent, Ke, Re);
       w.element_mass[e] = material.density * g.volume / npe;
 
-      project_constraints<Dim>(element, w.constraint, nodes.normal, Ke, Re);
+      project_constraints<Dim>(element, w.constraint, w.constraint_normal, Ke, Re);
     }
     w.momentum_pattern.scatter(w.element_K.data(), first, last, w.K);
   }
@@ -533,7 +542,7 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
   for (int k = 0; k < n_active; ++k) {
     const auto node = static_cast<std::size_t>(w.active_nodes[k]);
     const double mass = nodal_mass_[node];
-    const auto P = projector<Dim>(w.constraint[node], nodes.normal[node]);
+    const auto P = projector<Dim>(w.constraint[node], w.constraint_normal[node]);
     Vec<Dim> inertia_and_weight;
     for (int i = 0; i < Dim; ++i) {
       const double acceleration = (nodes.v[node][i] - nodes.v_old[node][i]) / (theta * dt) -
@@ -783,6 +792,106 @@ double TwoStepScheme<Dim>::momentum_tolerance(int iteration, double previous_inc
   return std::clamp(wanted, base, std::max(base, settings_.max_adaptive_tolerance));
 }
 
+// Contact within the step. A fluid node whose path of the step, x_old -> x, reaches a wall
+// face (ParticleMesh::walls) is stopped there inside the nonlinear iteration, not only after
+// the step: its velocity towards the face is prescribed so that the path ends `clearance` h off
+// it (WallContact::clearance, as the driver's contact pass puts a node back), its tangential
+// velocity stays free, and the continuity, which sees its whole velocity, makes the rest of
+// the fluid take the volume the wall holds back. Where no element joins the node to the wall
+// (the alpha shape's opening between 60 m water and 120 m terrain, faces that close_wall_gaps
+// keeps out of the free-surface condition, or a surface node running up a flank) nothing else
+// in the step knows the wall is there: the node went through it and the driver's contact pass
+// (PfemSimulation::step) put it back after the step, taking away the volume of its elements
+// beyond the face, which the step had conserved. Once stopped, a node stays stopped for the
+// step (no release: the active set only grows, so the iteration cannot cycle); the contact pass
+// stays for what this misses (a node driven into a corner between two faces). Returns the
+// number of nodes stopped by this call.
+template <int Dim>
+std::size_t TwoStepScheme<Dim>::stop_at_walls(ParticleMesh<Dim>& mesh, double dt) {
+  auto& w = *work_;
+  if (!settings_.stop_at_walls || !w.walls || w.walls->empty()) return 0;
+  auto& nodes = mesh.nodes;
+  const double theta = settings_.theta;
+  const double clearance = w.walls->clearance;
+  const std::size_t first = w.contact_nodes.size();
+  const int n_active = static_cast<int>(w.active_nodes.size());
+  std::vector<std::uint8_t> stopped(static_cast<std::size_t>(n_active), 0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n_active; ++k) {
+    const auto i = static_cast<std::size_t>(w.active_nodes[static_cast<std::size_t>(k)]);
+    if (nodes.kind[i] != NodeKind::fluid || w.constraint[i] != Constraint::free) continue;
+    Vec<Dim> normal;
+    double start_distance = 0.0;
+    if (!w.walls->first_crossing(nodes.x_old[i], nodes.x[i], normal, start_distance)) continue;
+    double lift = std::min(clearance * nodes.h[i], start_distance);
+    if (!(lift > 0.0)) lift = 0.5 * start_distance;  // a node without h
+    // x = x_old + dt ((1 - theta) v_old + theta v): the normal speed that ends the path at `lift`.
+    const double target = ((lift - start_distance) / dt - (1.0 - theta) * dot(nodes.v_old[i], normal)) / theta;
+    nodes.v[i] = add(nodes.v[i], scale(normal, target - dot(nodes.v[i], normal)));
+    for (int d = 0; d < Dim; ++d)
+      nodes.x[i][d] = nodes.x_old[i][d] + dt * ((1.0 - theta) * nodes.v_old[i][d] + theta * nodes.v[i][d]);
+    w.constraint_normal[i] = normal;
+    stopped[static_cast<std::size_t>(k)] = 1;
+  }
+  for (int k = 0; k < n_active; ++k) {
+    if (!stopped[static_cast<std::size_t>(k)]) continue;
+    const auto i = w.active_nodes[static_cast<std::size_t>(k)];
+    w.constraint[static_cast<std::size_t>(i)] = Constraint::contact;
+    w.contact_nodes.push_back(i);
+  }
+  const std::size_t count = w.contact_nodes.size() - first;
+  if (count > 0) close_contact_faces(mesh);
+  return count;
+}
+
+// A boundary face with a stopped node whose outward normal points into the wall there (the
+// wall faces' normals at its stopped nodes) is the fluid's contact with the wall, no free
+// surface: close_wall_gaps's rule for the faces joining fluid to wall nodes, for the step.
+// With the free-surface condition the impact's pressure at the stopped nodes drained the
+// fluid through them (test_wall_stop, a block into a vertical wall: in 3D -6.7 % of its volume
+// over the 3 steps against -1.3 % with them closed; in 2D the 6 steps did not converge).
+template <int Dim>
+void TwoStepScheme<Dim>::close_contact_faces(const ParticleMesh<Dim>& mesh) {
+  auto& w = *work_;
+  const auto& nodes = mesh.nodes;
+  for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
+    if (!w.open_face[f]) continue;
+    const auto& face_nodes = mesh.boundary.nodes[f];
+    Vec<Dim> into_wall{};
+    bool at_wall = false;
+    std::array<Vec<Dim>, Dim> face;
+    for (int a = 0; a < Dim; ++a) {
+      const auto i = static_cast<std::size_t>(face_nodes[a]);
+      face[a] = nodes.x[i];
+      if (w.constraint[i] != Constraint::contact) continue;
+      at_wall = true;
+      into_wall = sub(into_wall, w.constraint_normal[i]);
+    }
+    if (!at_wall) continue;
+    Vec<Dim> opposite{};
+    for (auto node : mesh.elements.nodes[static_cast<std::size_t>(mesh.boundary.element[f])])
+      if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end()) opposite = nodes.x[static_cast<std::size_t>(node)];
+    Vec<Dim> normal;
+    if (!(fem::face_measure_and_normal<Dim>(face, opposite, normal) > 0.0) || !(dot(normal, into_wall) > 0.0)) continue;
+    w.open_face[f] = 0;
+    w.contact_faces.push_back(static_cast<std::int32_t>(f));
+  }
+}
+
+// The contacts of the last attempt at a step are not this one's (a cut-back restarts it).
+template <int Dim>
+void TwoStepScheme<Dim>::release_contacts(const ParticleMesh<Dim>& mesh) {
+  auto& w = *work_;
+  for (const auto node : w.contact_nodes) {
+    const auto i = static_cast<std::size_t>(node);
+    w.constraint[i] = Constraint::free;
+    w.constraint_normal[i] = mesh.nodes.normal[i];
+  }
+  w.contact_nodes.clear();
+  for (const auto f : w.contact_faces) w.open_face[static_cast<std::size_t>(f)] = 1;
+  w.contact_faces.clear();
+}
+
 template <int Dim>
 StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt) {
   auto& w = *work_;
@@ -793,6 +902,8 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
 
   w.viscosity_from_this_step = false;
   w.viscosity_updates = 0;
+  release_contacts(mesh);
+  bool refactorize = false;  // the constraints changed since K was factorized (stop_at_walls)
   // Predictor: the velocity of the step start (rigid nodes: their prescribed value).
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     nodes.v[i] = nodes.v_old[i];
@@ -836,7 +947,8 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     }
     // Refactorize K every iteration, or only at the first one of the step (the residual
     // is always the current one, so the fixed point is the same; see the header).
-    if (iteration == 1 || settings_.refactorize_momentum_every_iteration) {
+    if (iteration == 1 || settings_.refactorize_momentum_every_iteration || refactorize) {
+      refactorize = false;
       const auto factorize_start = Clock::now();
       w.momentum_solver->factorize(w.K);
       stats.momentum_factorize_seconds += seconds_since(factorize_start);
@@ -866,6 +978,15 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
       }
     }
     update_positions(mesh, dt);
+    // New contacts change the fixed-point map: Anderson's history (of the map without them)
+    // is dropped, K is factorized again with their projection, and the step is not accepted
+    // before a momentum solve has seen them.
+    const bool new_contacts = stop_at_walls(mesh, dt) > 0;
+    if (new_contacts) {
+      w.history_f.clear();
+      w.history_g.clear();
+      refactorize = true;
+    }
 
     start = Clock::now();
     const bool pressure_ok = assemble_pressure(mesh, dt);
@@ -896,7 +1017,8 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     stats.finite = std::isfinite(stats.velocity_error) && std::isfinite(stats.pressure_error) &&
                    momentum.success && pressure.success;
     if (!stats.finite) return stats;
-    if (stats.velocity_error <= settings_.velocity_tolerance && stats.pressure_error <= settings_.pressure_tolerance) {
+    if (!new_contacts && stats.velocity_error <= settings_.velocity_tolerance &&
+        stats.pressure_error <= settings_.pressure_tolerance) {
       stats.converged = true;
       break;
     }
@@ -929,6 +1051,17 @@ StepStatistics TwoStepScheme<Dim>::solve_step(ParticleMesh<Dim>& mesh, double dt
     for (int d = 0; d < Dim; ++d)
       nodes.a[i][d] = (nodes.v[i][d] - nodes.v_old[i][d]) / (theta * dt) - (1.0 - theta) / theta * nodes.a[i][d];
   }
+  // A stopped node ends the step at the wall: what it keeps of its motion into the wall goes,
+  // as in the driver's contact pass (a perfectly inelastic contact), from the velocity and
+  // the acceleration history alike.
+  for (const auto node : w.contact_nodes) {
+    const auto i = static_cast<std::size_t>(node);
+    const auto& normal = w.constraint_normal[i];
+    const double into_wall = dot(nodes.v[i], normal), accelerating_into = dot(nodes.a[i], normal);
+    if (into_wall < 0.0) nodes.v[i] = sub(nodes.v[i], scale(normal, into_wall));
+    if (accelerating_into < 0.0) nodes.a[i] = sub(nodes.a[i], scale(normal, accelerating_into));
+  }
+  stats.wall_contacts = w.contact_nodes.size();
   return stats;
 }
 

@@ -103,6 +103,11 @@ struct SchemeSettings {
   // Direct solves (cholmod) are exact and unaffected.
   bool adaptive_momentum_tolerance = true;
   double max_adaptive_tolerance = 1.0e-2;
+  // Fluid nodes whose path of the step reaches a wall face (ParticleMesh::walls) are stopped
+  // there within the step's iteration, their velocity into the wall prescribed, so that the
+  // continuity gives the volume the wall holds back to the rest of the fluid
+  // (two_step_scheme.cpp, stop_at_walls). false: only the driver's contact pass after the step.
+  bool stop_at_walls = true;
   linalg::SolverSettings momentum_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
   linalg::SolverSettings pressure_solver{linalg::SolverKind::cholmod, 1.0e-10, 2000};
 };
@@ -115,6 +120,7 @@ struct StepStatistics {
   bool loosely_converged = false;      // accepted after max_iterations (acceptance_factor)
   bool finite = true;
   bool inverted_element = false;       // an element turned inside out during the iterations
+  std::size_t wall_contacts = 0;       // fluid nodes stopped at a wall within the step (stop_at_walls)
   int momentum_solver_iterations = 0;  // summed over the nonlinear iterations
   int pressure_solver_iterations = 0;
   double assembly_seconds = 0.0;
@@ -169,6 +175,9 @@ class TwoStepScheme {
   void mark_excluded_slivers(const ParticleMesh<Dim>& mesh);
   void prescribe_slaved_velocities(ParticleMesh<Dim>& mesh) const;
   double momentum_tolerance(int iteration, double previous_increment, double previous_scale) const;
+  std::size_t stop_at_walls(ParticleMesh<Dim>& mesh, double dt);
+  void close_contact_faces(const ParticleMesh<Dim>& mesh);
+  void release_contacts(const ParticleMesh<Dim>& mesh);
   linalg::Vector accelerate(const linalg::Vector& v, const linalg::Vector& f, int iteration);
 
   MaterialTable materials_;

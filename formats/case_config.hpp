@@ -60,6 +60,7 @@ struct MaterialSection {
   double friction_angle = 0.0;                  // deg (frictional_viscoplastic)
   std::optional<double> basal_friction_angle;   // deg, on `basal` (or any rigid) boundary
   std::optional<double> basal_cohesion;         // Pa, on the same boundary
+  std::string basal_layer = "element";          // where the basal strength acts: "element" or "plane"
   std::optional<std::string> pore_fluid;        // frictional: the newtonian material in its pores (effective pressure)
   double regularization = 1000.0;               // Papanastasiou m (s)
 };

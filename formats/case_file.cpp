@@ -559,6 +559,7 @@ void read_material(Table& table, const std::string& name, CaseConfig& config) {
   only_for("friction_angle", MaterialModel::frictional_viscoplastic);
   only_for("basal_friction_angle", MaterialModel::frictional_viscoplastic);
   only_for("basal_cohesion", MaterialModel::frictional_viscoplastic);
+  only_for("basal_layer", MaterialModel::frictional_viscoplastic);
   only_for("pore_fluid", MaterialModel::frictional_viscoplastic);
   if (model == MaterialModel::bingham) {
     if (auto x = table.required_number("yield_stress", non_negative, "the Bingham yield stress in Pa")) m.yield_stress = *x;
@@ -568,6 +569,13 @@ void read_material(Table& table, const std::string& name, CaseConfig& config) {
       m.friction_angle = *x;
     m.basal_friction_angle = table.number("basal_friction_angle", angle_below_90);
     m.basal_cohesion = table.number("basal_cohesion", non_negative);
+    if (const auto layer = table.string("basal_layer")) {
+      if (*layer == "element" || *layer == "plane")
+        m.basal_layer = *layer;
+      else
+        table.wrong(*table.find("basal_layer"), "basal_layer",
+                    fmt::format("unknown basal layer \"{}\"; known: element, plane", *layer));
+    }
     m.pore_fluid = table.string("pore_fluid");  // a material's name: checked once all are read
   } else {
     // Checked so that a wrong value is reported even on the wrong model.

@@ -39,8 +39,18 @@ double yield_stress(const Material& material, double pressure, bool on_basal_bou
 
 double apparent_viscosity(const Material& material, const ViscosityContext& context) {
   if (material.model == MaterialModel::newtonian) return material.viscosity;
+  const double m = material.regularization;
   const double tau0 = yield_stress(material, context.pressure, context.on_basal_boundary);
-  return material.viscosity + tau0 * regularized_inverse_rate(material.regularization, context.equivalent_strain_rate);
+  const double rate = context.equivalent_strain_rate;
+  if (!material.basal_plane || !context.on_basal_boundary || context.basal_shear_rate < 0.0 ||
+      material.model != MaterialModel::frictional_viscoplastic)
+    return material.viscosity + tau0 * regularized_inverse_rate(m, rate);
+  // A weak plane in a strong body: the element's stress mu_bar gamma must stay within the
+  // body's criterion (|tau| <= tau_body) and, resolved on the failure surface, within the
+  // plane's (mu_bar |g_n| <= tau_basal); the weaker of the two sets mu_bar.
+  const double body = yield_stress(material, context.pressure, false) * regularized_inverse_rate(m, rate);
+  const double plane = tau0 * regularized_inverse_rate(m, context.basal_shear_rate);
+  return material.viscosity + std::min(body, plane);
 }
 
 double stabilization_viscosity(const MaterialTable& table, const Material& /*material*/, double apparent) {

@@ -58,6 +58,26 @@
 // safety ~1 and never starts: measured on the demo, rock speed 0.2 m/s over 10 s). Its
 // pressure is the element's mean (basal_yield_pressure: what makes the friction that of the
 // moving mass, the wall nodes keeping a share of the layer's weight).
+//
+// With Material::basal_plane (case file: basal_layer = "plane") the basal strength is that of
+// a plane in the element, the failure surface, not of the whole element: mu_bar is the
+// smaller of the body's (tau_body (1 - exp(-m |g|)) / |g|) and the plane's
+// (tau_basal (1 - exp(-m |g_n|)) / |g_n|), |g_n| the shear rate resolved on the plane
+// (plane_shear_rate, the normal the mean of the element's basal nodes' normals), so that the
+// element's stress mu_bar gamma satisfies both criteria: the body's on |tau|, the contact's on
+// the shear stress it puts on the surface. Sliding over the surface (simple shear parallel
+// to it, |g_n| = |g|) is resisted by the basal strength as with the whole element weak; the
+// element's other modes (a flank sheared against its neighbour, stretching along the slope,
+// compaction onto the surface) by the body's. Why: every element with a node on the surface
+// shears (its rigid nodes hold still), so the basal strength must be on all of them, not only
+// on those with a whole face there (with that rule the Vajont demo stands still: rock 90th
+// percentile 0.13 m/s over 12 s, session 8 as in session 5); but an element is as thick as the
+// mesh is coarse, and at 60 m the elements on the Vajont failure surface hold 54 % of the
+// slide's nodes: with the whole element weak, half of a c = 1000 kPa rock mass is a c = 0,
+// 11 deg material in every mode. Not the default: it never gives less strength than the whole
+// weak element, and the sliding block (cases/sliding-block, h = 1 cm, remeshing every step),
+// already 7.3 % under its closed-form acceleration, goes to 11.5 % under (the test's 10 %);
+// a cohesionless slide on a fine mesh has no body strength for the plane to protect.
 #pragma once
 
 #include "solver/mesh/particle_mesh.hpp"
@@ -82,6 +102,9 @@ struct Material {
   double friction_angle = 0.0;    // rad (phi of Eq. 10)
   double basal_friction_angle = -1.0;  // rad; < 0: same as friction_angle
   double basal_cohesion = -1.0;        // Pa; < 0: same as cohesion
+  // Where the basal strength acts (header, "The basal strength ..."): false, the paper's, on
+  // the whole element; true, on the shear resolved on the failure surface's plane.
+  bool basal_plane = false;
   double regularization = 1000.0; // s (Papanastasiou m of Eq. 9)
   // Index of the pore fluid of a submerged permeable slide (frictional only; -1: none, the
   // paper's total pressure): Eq. 10 then takes the effective pressure p - p_w, p_w the pore
@@ -121,11 +144,15 @@ struct MaterialTable {
 };
 
 // Where an element sits: elements touching a rigid boundary of a basal group use the
-// basal friction angle (paper Sec. 3.2 and 4.2).
+// basal friction angle (paper Sec. 3.2 and 4.2) on the shear resolved on that boundary.
 struct ViscosityContext {
   double equivalent_strain_rate = 0.0;  // |gamma_dot| = sqrt(1/2 gamma_dot_ij gamma_dot_ij), 1/s
   double pressure = 0.0;                // Pa, compression positive
   bool on_basal_boundary = false;
+  // On a basal boundary: the shear rate resolved on the failure surface's plane
+  // (plane_shear_rate). Negative: not given, the element takes the basal strength whatever
+  // its deformation.
+  double basal_shear_rate = -1.0;
 };
 
 // tau_0 of Eq. 9 (bingham) or Eq. 10 (frictional: c + max(p, 0) tan(phi), c and phi those of
@@ -134,7 +161,8 @@ double yield_stress(const Material& material, double pressure, bool on_basal_bou
 
 // Apparent viscosity mu_bar (Pa s) of Eq. 6 (newtonian), Eq. 9 (Papanastasiou-regularized
 // Bingham) and Eq. 11 (frictional viscoplastic: tau_0 = c + p tan(phi), with no
-// frictional strength in tension: p < 0 counts as 0).
+// frictional strength in tension: p < 0 counts as 0). A frictional element on a basal
+// boundary with context.basal_shear_rate given: the weaker of body and plane (header).
 double apparent_viscosity(const Material& material, const ViscosityContext& context);
 
 // The viscosity used in the stabilization parameter tau (see max_stabilization_viscosity).
@@ -161,6 +189,12 @@ double yield_pressure(const MaterialTable& table, const std::array<double, N>& n
 // mass at the start, 13% at 1 s as the block spreads, and 2.2 m/s2 instead of 2.70).
 template <std::size_t N>
 double basal_yield_pressure(const std::array<double, N>& nodal_pressures);
+
+// |gamma n - (n . gamma n) n|, gamma = L + L^T, n a unit normal: the engineering shear rate
+// on the plane of normal n (in simple shear parallel to the plane, |du/dy| = the element's
+// equivalent_strain_rate; never more than it for an isochoric flow).
+template <int Dim>
+double plane_shear_rate(const std::array<std::array<double, Dim>, Dim>& L, const Vec<Dim>& n);
 
 // Under-relaxed Picard update of mu_bar: exp((1-w) ln previous + w ln candidate), w the
 // table's viscosity_relaxation. Returns the candidate when there is no positive previous

@@ -33,6 +33,7 @@ Material material_from_section(const formats::MaterialSection& section) {
   material.friction_angle = radians(section.friction_angle);
   material.basal_friction_angle = section.basal_friction_angle ? radians(*section.basal_friction_angle) : -1.0;
   material.basal_cohesion = section.basal_cohesion ? *section.basal_cohesion : -1.0;
+  material.basal_plane = section.basal_layer == "plane";
   material.regularization = section.regularization;
   return material;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace slidewave::solver {
 
@@ -40,6 +41,22 @@ double basal_yield_pressure(const std::array<double, N>& nodal_pressures) {
   double mean = 0.0;
   for (double p : nodal_pressures) mean += p / static_cast<double>(N);
   return mean;
+}
+
+template <int Dim>
+double plane_shear_rate(const std::array<std::array<double, Dim>, Dim>& L, const Vec<Dim>& n) {
+  std::array<double, Dim> traction{};
+  double normal = 0.0;
+  for (int i = 0; i < Dim; ++i) {
+    for (int j = 0; j < Dim; ++j) traction[i] += (L[i][j] + L[j][i]) * n[j];
+    normal += traction[i] * n[i];
+  }
+  double sum = 0.0;
+  for (int i = 0; i < Dim; ++i) {
+    const double shear = traction[i] - normal * n[i];
+    sum += shear * shear;
+  }
+  return std::sqrt(sum);
 }
 
 }  // namespace slidewave::solver

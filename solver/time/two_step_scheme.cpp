@@ -36,7 +36,8 @@ struct TwoStepScheme<Dim>::Workspace {
   std::vector<std::int32_t> active_index;            // node -> active number, -1 if in no element
   std::vector<std::int32_t> active_nodes;            // active number -> node
   std::vector<std::array<std::int32_t, npe>> local;  // elements in active numbering
-  std::vector<std::uint8_t> on_basal;                // element touches a `basal` rigid node
+  std::vector<std::uint8_t> on_basal;                // element's rigid nodes of a basal group
+  std::vector<Vec<Dim>> basal_normal;                // unit mean of those nodes' normals
   std::vector<double> pore_pressure;                 // p_w of each element (materials/pore_pressure.hpp)
   PorePressureWorkspace<Dim> pore_work;              // its column index, reused between assemblies
   std::vector<Constraint> constraint;                // per node
@@ -239,6 +240,7 @@ void TwoStepScheme<Dim>::release_mesh_storage() {
   free_vector(w.excluded);
   free_vector(w.local);
   free_vector(w.on_basal);
+  free_vector(w.basal_normal);
   free_vector(w.pore_pressure);
   w.pore_work.release();
   w.momentum_pattern = {};
@@ -269,6 +271,7 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
     }
   w.local.resize(ne);
   w.on_basal.assign(ne, 0);
+  w.basal_normal.assign(ne, Vec<Dim>{});
   const bool materials_given = mesh.elements.material.size() == ne;
   mesh.elements.material.resize(ne);
   for (std::size_t e = 0; e < ne; ++e) {
@@ -277,7 +280,16 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
       const auto node = static_cast<std::size_t>(mesh.elements.nodes[e][a]);
       w.local[e][a] = w.active_index[node];
       node_materials[a] = nodes.kind[node] == NodeKind::fluid ? nodes.material[node] : -1;
-      if (nodes.kind[node] != NodeKind::fluid && is_basal_group(materials_, nodes.group[node])) w.on_basal[e] = 1;
+      if (nodes.kind[node] != NodeKind::fluid && is_basal_group(materials_, nodes.group[node])) {
+        ++w.on_basal[e];
+        for (int d = 0; d < Dim; ++d) w.basal_normal[e][d] += nodes.normal[node][d];
+      }
+    }
+    if (w.on_basal[e] > 0) {
+      double length = 0.0;
+      for (int d = 0; d < Dim; ++d) length += w.basal_normal[e][d] * w.basal_normal[e][d];
+      length = std::sqrt(length);
+      for (int d = 0; d < Dim; ++d) w.basal_normal[e][d] = length > 0.0 ? w.basal_normal[e][d] / length : 0.0;
     }
     // The remesher assigns materials (also to the wall wedges it keeps under water, which
     // have no fluid node to vote); meshes from elsewhere get the same rule here.
@@ -505,6 +517,10 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
       ViscosityContext context;
       context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
       context.on_basal_boundary = w.on_basal[e] != 0;
+      // The failure surface is a plane of weakness in the element, not a weak element
+      // (materials/material.hpp): its strength acts on the shear resolved on that plane.
+      if (context.on_basal_boundary && w.basal_normal[e] != Vec<Dim>{})
+        context.basal_shear_rate = plane_shear_rate<Dim>(L, w.basal_normal[e]);
       context.pressure = context.on_basal_boundary ? basal_yield_pressure(p) : yield_pressure(materials_, p);
       // A submerged permeable slide: friction on the effective pressure (materials/pore_pressure.hpp).
       if (material.pore_fluid >= 0) context.pressure = std::max(0.0, context.pressure - w.pore_pressure[e]);

@@ -55,6 +55,7 @@ bulk_modulus = 1e8
 cohesion = 1500
 friction_angle = 32
 basal_friction_angle = 12.5
+basal_layer = "plane"
 regularization = 500
 
 [materials.mud]
@@ -156,6 +157,8 @@ TEST(CaseFile, EveryValueLandsInItsField) {
   EXPECT_DOUBLE_EQ(slide.cohesion, 1500);
   EXPECT_DOUBLE_EQ(slide.friction_angle, 32);
   EXPECT_EQ(slide.basal_friction_angle, 12.5);
+  EXPECT_EQ(slide.basal_layer, "plane");
+  EXPECT_EQ(c.materials.at("mud").basal_layer, "element");  // the default
   EXPECT_DOUBLE_EQ(slide.regularization, 500);
   EXPECT_EQ(c.materials.at("mud").model, MaterialModel::bingham);
   EXPECT_DOUBLE_EQ(c.materials.at("mud").yield_stress, 200);

@@ -150,6 +150,84 @@ TEST(Frictional, BasalCohesionOnlyOnBasalElementsAndOnlyWhenGiven) {
   EXPECT_NEAR(yield_stress(rock, 0.0, true), 0.0, 1e-12);  // a frictional contact holds nothing unloaded
 }
 
+// The failure surface as a plane of weakness (ViscosityContext::basal_shear_rate): in simple
+// shear parallel to the surface the resolved shear rate is the element's equivalent rate, and
+// the element takes the basal strength, as a weak element would; sheared across other planes
+// (the slide's flanks, an extension along the slope, a compaction onto the surface) it keeps
+// the body's. The 3D rates of a flow at constant volume never resolve to more than the
+// equivalent rate on any plane.
+TEST(BasalPlane, ResolvedShearRateOfSimpleShearExtensionAndFlankShear) {
+  const Vec<3> up{0.0, 0.0, 1.0};
+  std::array<std::array<double, 3>, 3> shear{};  // du/dz = 2: sliding over the surface
+  shear[0][2] = 2.0;
+  EXPECT_NEAR(plane_shear_rate<3>(shear, up), 2.0, 1e-12);
+  std::array<std::array<double, 3>, 3> flank{};  // du/dy: one side faster than the other
+  flank[0][1] = 2.0;
+  EXPECT_NEAR(plane_shear_rate<3>(flank, up), 0.0, 1e-12);
+  std::array<std::array<double, 3>, 3> stretch{};  // along the slope, thinning
+  stretch[0][0] = 1.0;
+  stretch[2][2] = -1.0;
+  EXPECT_NEAR(plane_shear_rate<3>(stretch, up), 0.0, 1e-12);
+  // A tilted surface: the shear of a flow parallel to it is again the whole rate.
+  const double c = std::cos(30.0 * deg), s = std::sin(30.0 * deg);
+  const Vec<2> n{-s, c};                          // normal of a 30 deg slope
+  std::array<std::array<double, 2>, 2> slope{};  // v = 3 (n . x) t, t = (c, s)
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) slope[i][j] = 3.0 * (i == 0 ? c : s) * n[j];
+  EXPECT_NEAR(plane_shear_rate<2>(slope, n), 3.0, 1e-12);
+  // Random isochoric rates on a random plane: never above the equivalent rate.
+  unsigned seed = 12345u;
+  auto next = [&seed] {
+    seed = seed * 1103515245u + 12345u;
+    return static_cast<double>((seed >> 8) % 20001u) / 10000.0 - 1.0;
+  };
+  for (int k = 0; k < 200; ++k) {
+    std::array<std::array<double, 3>, 3> L{};
+    for (auto& row : L)
+      for (auto& value : row) value = next();
+    const double trace = (L[0][0] + L[1][1] + L[2][2]) / 3.0;
+    for (int i = 0; i < 3; ++i) L[i][i] -= trace;
+    Vec<3> m{next(), next(), next()};
+    const double length = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    for (auto& value : m) value /= length;
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) sum += (L[i][j] + L[j][i]) * (L[i][j] + L[j][i]);
+    EXPECT_LE(plane_shear_rate<3>(L, m), std::sqrt(0.5 * sum) * (1.0 + 1e-12));
+  }
+}
+
+TEST(BasalPlane, BasalStrengthOnTheSurfaceShearBodyStrengthOtherwise) {  // basal_layer = "plane"
+  auto rock = frictional(1.0e6, 34.0, 11.0, 1e3);
+  rock.basal_cohesion = 0.0;
+  rock.basal_plane = true;
+  const double p = 3.0e6, rate = 0.5;
+  const double basal = yield_stress(rock, p, true), body = yield_stress(rock, p, false);
+  auto stress = [&](double resolved) {
+    ViscosityContext context{rate, p, true};
+    context.basal_shear_rate = resolved;
+    return apparent_viscosity(rock, context) * rate;
+  };
+  const double viscous = rock.viscosity * rate;
+  // Sliding over the surface: the basal strength, as without the plane.
+  EXPECT_NEAR(stress(rate), basal + viscous, 1e-6 * basal);
+  EXPECT_NEAR(apparent_viscosity(rock, {rate, p, true}) * rate, basal + viscous, 1e-6 * basal);
+  // Half the rate on the plane: the plane yields at twice the element's stress, 2 tau_b, still
+  // below the body's strength.
+  ASSERT_LT(2.0 * basal, body);
+  EXPECT_NEAR(stress(0.5 * rate), 2.0 * basal + viscous, 1e-6 * basal);
+  // Little or no shear on the plane: the body yields first.
+  EXPECT_NEAR(stress(0.05 * rate), body + viscous, 1e-6 * body);
+  EXPECT_NEAR(stress(0.0), body + viscous, 1e-6 * body);
+  // Off the basal boundary the resolved rate changes nothing.
+  ViscosityContext interior{rate, p, false};
+  interior.basal_shear_rate = rate;
+  EXPECT_NEAR(apparent_viscosity(rock, interior) * rate, body + viscous, 1e-6 * body);
+  // Without basal_plane (the default, the paper's rule) the whole element is weak.
+  rock.basal_plane = false;
+  EXPECT_NEAR(stress(0.0), basal + viscous, 1e-6 * basal);
+}
+
 // The frictional yield pressure of an element (MaterialTable::yield_pressure_weight): a
 // free-surface element of a layer on a slope, two nodes at p = 0 and one at depth h, carries
 // the shear of about h/2 of overburden; the mean of its nodes (h/3) gives it 1.5 times too

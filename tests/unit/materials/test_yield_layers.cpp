@@ -207,8 +207,9 @@ TEST(BinghamIncline, LayerOfOneAndAHalfCriticalFlowsWithTheFilmProfile) {
   EXPECT_NEAR(plug_start, y0, 0.10 * H + spec.spacing);
 }
 
-Material gravel(double basal_degrees) {
+Material gravel(double basal_degrees, bool basal_plane = false) {
   Material material;
+  material.basal_plane = basal_plane;
   material.name = "gravel";
   material.model = MaterialModel::frictional_viscoplastic;
   material.density = 1620.0;
@@ -228,12 +229,12 @@ struct BlockOutcome {
   RunSummary summary;
 };
 
-BlockOutcome slide_block(double basal_degrees, double end_time, double spacing = 0.0125) {
+BlockOutcome slide_block(double basal_degrees, double end_time, double spacing = 0.0125, bool basal_plane = false) {
   testing::LayerSpec spec;
   spec.thickness = 0.1;
   spec.spacing = spacing;
   spec.length = 0.4;
-  const auto material = gravel(basal_degrees);
+  const auto material = gravel(basal_degrees, basal_plane);
   const auto layer = layer_at_rest(spec, material, block_slope);
   auto simulation = simulation_of(layer, material, block_slope, end_time);
   BlockOutcome outcome;
@@ -295,6 +296,19 @@ TEST(SlidingBlock, BasalFrictionCarriesOnlyTheMovingMassOnACoarseMesh) {
   const double a = fitted_acceleration(outcome.time, outcome.speed);
   std::printf("block basal 20 deg, h = H/4: acceleration %.4f m/s2, expected %.4f (error %.3g)\n", a, expected,
               (a - expected) / expected);
+  EXPECT_NEAR(a, expected, 0.03 * expected);
+}
+
+// The same block with the basal strength on the bed's plane only (Material::basal_plane): the
+// bottom row shears parallel to the bed, so it slides at the same rate, on the coarse mesh too
+// (its elements are a quarter of the block: the mesh the plane rule is for).
+TEST(SlidingBlock, PlaneRuleSlidesAtTheBasalFrictionRateOnACoarseMesh) {
+  const auto outcome = slide_block(20.0, 0.6, 0.025, true);
+  const double theta = block_slope * deg;
+  const double expected = g * (std::sin(theta) - std::cos(theta) * std::tan(20.0 * deg));
+  const double a = fitted_acceleration(outcome.time, outcome.speed);
+  std::printf("block basal 20 deg on the bed's plane, h = H/4: acceleration %.4f m/s2, expected %.4f (error %.3g)\n", a,
+              expected, (a - expected) / expected);
   EXPECT_NEAR(a, expected, 0.03 * expected);
 }
 

@@ -190,6 +190,21 @@ class PreviousDomain {
   std::vector<std::int32_t> around_;
 };
 
+// Whether one of a cell's fluid nodes lies closer to its rigid node `wall` than `reach_in_h`
+// times that node's h: the flow has reached the wall there (the contact test of both rules
+// below, bridges_to_walls and spans_air_to_dry_wall).
+template <int Dim>
+bool fluid_touches(const Nodes<Dim>& nodes, const std::array<std::int32_t, Dim + 1>& ids, std::size_t wall, double reach_in_h) {
+  const double reach = reach_in_h * nodes.h[wall];
+  for (const auto fluid : ids) {
+    const auto f = static_cast<std::size_t>(fluid);
+    if (is_rigid(nodes.kind[f])) continue;
+    const auto d = sub(nodes.x[f], nodes.x[wall]);
+    if (dot(d, d) < reach * reach) return true;
+  }
+  return false;
+}
+
 // A cell joining fluid nodes to rigid nodes that the previous mesh did not cover (its
 // centroid in none of the previous elements around its nodes) and whose fluid nodes do not
 // touch its rigid nodes (none closer than `touch` times the rigid node's h): the alpha shape
@@ -207,13 +222,7 @@ bool bridges_to_walls(const Nodes<Dim>& nodes, const PreviousDomain<Dim>& domain
   for (const auto wall : ids) {
     const auto w = static_cast<std::size_t>(wall);
     if (!is_rigid(nodes.kind[w])) continue;
-    const double reach = touch * nodes.h[w];
-    for (const auto fluid : ids) {
-      const auto f = static_cast<std::size_t>(fluid);
-      if (is_rigid(nodes.kind[f])) continue;
-      const auto d = sub(nodes.x[f], nodes.x[w]);
-      if (dot(d, d) < reach * reach) return false;  // the fluid touches this wall node: contact
-    }
+    if (fluid_touches(nodes, ids, w, touch)) return false;  // contact
   }
   return true;
 }
@@ -267,13 +276,7 @@ bool spans_air_to_dry_wall(const Nodes<Dim>& nodes, const WetWalls& wet, const s
     const auto w = static_cast<std::size_t>(wall);
     if (!is_rigid(nodes.kind[w]) || wet.wet(wall)) continue;
     dry = true;
-    const double reach = contact_distance * nodes.h[w];
-    for (const auto fluid : ids) {
-      const auto f = static_cast<std::size_t>(fluid);
-      if (is_rigid(nodes.kind[f])) continue;
-      const auto d = sub(nodes.x[f], nodes.x[w]);
-      if (dot(d, d) < reach * reach) return false;  // the fluid touches this wall node: contact
-    }
+    if (fluid_touches(nodes, ids, w, contact_distance)) return false;  // contact
   }
   return dry;
 }

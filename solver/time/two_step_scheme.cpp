@@ -20,6 +20,19 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// A boundary face's corners and its outward unit normal (away from its element's node off
+// the face); returns the face's measure, <= 0 for a degenerate face.
+template <int Dim>
+double boundary_face_normal(const ParticleMesh<Dim>& mesh, std::size_t f, std::array<Vec<Dim>, Dim>& face, Vec<Dim>& normal) {
+  const auto& nodes = mesh.nodes;
+  const auto& face_nodes = mesh.boundary.nodes[f];
+  for (int a = 0; a < Dim; ++a) face[a] = nodes.x[static_cast<std::size_t>(face_nodes[a])];
+  Vec<Dim> opposite{};
+  for (auto node : mesh.elements.nodes[static_cast<std::size_t>(mesh.boundary.element[f])])
+    if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end()) opposite = nodes.x[static_cast<std::size_t>(node)];
+  return fem::face_measure_and_normal<Dim>(face, opposite, normal);
+}
+
 // How a node's velocity is constrained (see the header: projection P). `slaved`: a free-slip
 // node of a lid, whose velocity is prescribed from the fluid around it (set_mesh). `contact`:
 // a fluid node whose path of the step reached a wall face, its velocity towards the wall
@@ -44,6 +57,7 @@ struct TwoStepScheme<Dim>::Workspace {
   // The normal of P per node: the rigid nodes' (Nodes::normal), a contact node's wall face's.
   std::vector<Vec<Dim>> constraint_normal;
   std::vector<std::int32_t> contact_nodes;           // stopped at a wall in this step (stop_at_walls)
+  std::vector<std::uint8_t> newly_stopped;           // per active node, stop_at_walls' flags of one call
   std::vector<std::int32_t> contact_faces;           // open faces closed in this step (close_contact_faces)
   // Slaved slip nodes and, for each, the fluid nodes of its elements (CSR).
   std::vector<std::int32_t> slaved_nodes, slaved_offsets, slaved_fluid;
@@ -189,18 +203,14 @@ static void close_wall_gaps(const ParticleMesh<Dim>& mesh, Workspace& w) {
       }
     }
     std::array<Vec<Dim>, Dim> face;
+    Vec<Dim> normal;
+    if (!(boundary_face_normal<Dim>(mesh, f, face, normal) > 0.0)) continue;
     Vec<Dim> centre{}, into_wall{};
     for (int a = 0; a < Dim; ++a) {
       const auto i = static_cast<std::size_t>(face_nodes[a]);
-      face[a] = nodes.x[i];
       centre = add(centre, scale(face[a], 1.0 / Dim));
       if (nodes.kind[i] != NodeKind::fluid) into_wall = add(into_wall, scale(nodes.normal[i], fluid_side[i] > 0.0 ? -1.0 : 1.0));
     }
-    Vec<Dim> opposite{};
-    for (auto node : mesh.elements.nodes[static_cast<std::size_t>(mesh.boundary.element[f])])
-      if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end()) opposite = nodes.x[static_cast<std::size_t>(node)];
-    Vec<Dim> normal;
-    if (!(fem::face_measure_and_normal<Dim>(face, opposite, normal) > 0.0)) continue;
     if (dot(normal, into_wall) > 0.0) {
       w.open_face[f] = 0;
       continue;
@@ -240,6 +250,7 @@ void TwoStepScheme<Dim>::release_mesh_storage() {
   free_vector(w.excluded);
   free_vector(w.local);
   free_vector(w.on_basal);
+  free_vector(w.newly_stopped);
   free_vector(w.basal_normal);
   free_vector(w.pore_pressure);
   w.pore_work.release();
@@ -282,15 +293,11 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
       node_materials[a] = nodes.kind[node] == NodeKind::fluid ? nodes.material[node] : -1;
       if (nodes.kind[node] != NodeKind::fluid && is_basal_group(materials_, nodes.group[node])) {
         ++w.on_basal[e];
-        for (int d = 0; d < Dim; ++d) w.basal_normal[e][d] += nodes.normal[node][d];
+        w.basal_normal[e] = add(w.basal_normal[e], nodes.normal[node]);
       }
     }
-    if (w.on_basal[e] > 0) {
-      double length = 0.0;
-      for (int d = 0; d < Dim; ++d) length += w.basal_normal[e][d] * w.basal_normal[e][d];
-      length = std::sqrt(length);
-      for (int d = 0; d < Dim; ++d) w.basal_normal[e][d] = length > 0.0 ? w.basal_normal[e][d] / length : 0.0;
-    }
+    const double length = norm(w.basal_normal[e]);
+    for (auto& component : w.basal_normal[e]) component = length > 0.0 ? component / length : 0.0;
     // The remesher assigns materials (also to the wall wedges it keeps under water, which
     // have no fluid node to vote); meshes from elsewhere get the same rule here.
     if (!materials_given) {
@@ -698,14 +705,8 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     if (w.element_volume[e] <= 0.0) continue;
     const auto& face_nodes = mesh.boundary.nodes[f];
     std::array<Vec<Dim>, Dim> face;
-    for (int a = 0; a < Dim; ++a) face[a] = nodes.x[static_cast<std::size_t>(face_nodes[a])];
-    Vec<Dim> opposite{};
-    for (auto node : mesh.elements.nodes[e]) {
-      if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end())
-        opposite = nodes.x[static_cast<std::size_t>(node)];
-    }
     Vec<Dim> normal;
-    const double measure = fem::face_measure_and_normal<Dim>(face, opposite, normal);
+    const double measure = boundary_face_normal<Dim>(mesh, f, face, normal);
     if (!(measure > 0.0)) continue;
     const auto& L = w.element_L[e];
     double d_n = 0.0;
@@ -831,7 +832,8 @@ std::size_t TwoStepScheme<Dim>::stop_at_walls(ParticleMesh<Dim>& mesh, double dt
   const double clearance = w.walls->clearance;
   const std::size_t first = w.contact_nodes.size();
   const int n_active = static_cast<int>(w.active_nodes.size());
-  std::vector<std::uint8_t> stopped(static_cast<std::size_t>(n_active), 0);
+  auto& stopped = w.newly_stopped;  // kept across calls: this runs at every nonlinear iteration
+  stopped.assign(static_cast<std::size_t>(n_active), 0);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < n_active; ++k) {
     const auto i = static_cast<std::size_t>(w.active_nodes[static_cast<std::size_t>(k)]);
@@ -869,26 +871,20 @@ std::size_t TwoStepScheme<Dim>::stop_at_walls(ParticleMesh<Dim>& mesh, double dt
 template <int Dim>
 void TwoStepScheme<Dim>::close_contact_faces(const ParticleMesh<Dim>& mesh) {
   auto& w = *work_;
-  const auto& nodes = mesh.nodes;
   for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
     if (!w.open_face[f]) continue;
-    const auto& face_nodes = mesh.boundary.nodes[f];
     Vec<Dim> into_wall{};
     bool at_wall = false;
-    std::array<Vec<Dim>, Dim> face;
-    for (int a = 0; a < Dim; ++a) {
-      const auto i = static_cast<std::size_t>(face_nodes[a]);
-      face[a] = nodes.x[i];
+    for (const auto node : mesh.boundary.nodes[f]) {
+      const auto i = static_cast<std::size_t>(node);
       if (w.constraint[i] != Constraint::contact) continue;
       at_wall = true;
       into_wall = sub(into_wall, w.constraint_normal[i]);
     }
     if (!at_wall) continue;
-    Vec<Dim> opposite{};
-    for (auto node : mesh.elements.nodes[static_cast<std::size_t>(mesh.boundary.element[f])])
-      if (std::find(face_nodes.begin(), face_nodes.end(), node) == face_nodes.end()) opposite = nodes.x[static_cast<std::size_t>(node)];
+    std::array<Vec<Dim>, Dim> face;
     Vec<Dim> normal;
-    if (!(fem::face_measure_and_normal<Dim>(face, opposite, normal) > 0.0) || !(dot(normal, into_wall) > 0.0)) continue;
+    if (!(boundary_face_normal<Dim>(mesh, f, face, normal) > 0.0) || !(dot(normal, into_wall) > 0.0)) continue;
     w.open_face[f] = 0;
     w.contact_faces.push_back(static_cast<std::int32_t>(f));
   }

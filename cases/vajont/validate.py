@@ -367,75 +367,100 @@ def water_speeds_before_the_slide(snaps):
     return speeds
 
 
-def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    run_dir, out_json = sys.argv[1], sys.argv[2]
-    with open(os.path.join(run_dir, "case.toml"), "rb") as f:
-        case = tomllib.load(f)
-    level, crest = float(case["reservoir"]["level"]), float(case["dam"]["crest"])
-    rock = case["parts"]["landslide"]["material"]
-    water = case["parts"]["water"]["material"]
-    axis = next(s["line"] for s in case["sections"] if s["name"] == "slide_axis")
-    rock_part = next(name for name, part in case["parts"].items() if part["material"] == rock)
-    water_part = next(name for name, part in case["parts"].items() if part["material"] == water)
-    mesh_size = float(case["mesh"]["size"])
-    with open(os.path.join(run_dir, "build", "georef.json"), encoding="utf-8") as f:
-        origin = json.load(f)["origin"]
+class Run:
+    """What every measurement reads: the case's keys, prep's georeference and report, the
+    monitors (every step) and the snapshots of one resolution's folder."""
 
-    monitors = read_monitors(os.path.join(run_dir, "run", "monitors.h5"))
-    t = monitors["time"]
-    dam_west = min(point[0] for point in dam_ring(case, run_dir)) - origin[0]  # local x
-    snaps = snapshot_series(run_dir, rock, water, dam_west)
-    q = []
+    def __init__(self, run_dir):
+        self.dir = run_dir
+        with open(os.path.join(run_dir, "case.toml"), "rb") as f:
+            self.case = tomllib.load(f)
+        case = self.case
+        self.level, self.crest = float(case["reservoir"]["level"]), float(case["dam"]["crest"])
+        self.rock = case["parts"]["landslide"]["material"]
+        self.water = case["parts"]["water"]["material"]
+        self.axis = next(s["line"] for s in case["sections"] if s["name"] == "slide_axis")
+        self.rock_part = next(name for name, part in case["parts"].items() if part["material"] == self.rock)
+        self.water_part = next(name for name, part in case["parts"].items() if part["material"] == self.water)
+        self.mesh_size = float(case["mesh"]["size"])
+        with open(os.path.join(run_dir, "build", "georef.json"), encoding="utf-8") as f:
+            self.origin = json.load(f)["origin"]
+        self.dam = dam_ring(case, run_dir)
+        self.monitors = read_monitors(os.path.join(run_dir, "run", "monitors.h5"))
+        self.t = self.monitors["time"]
+        dam_west = min(point[0] for point in self.dam) - self.origin[0]  # local x
+        self.snaps = snapshot_series(run_dir, self.rock, self.water, dam_west)
+        with open(os.path.join(run_dir, "build", "prep_report.json"), encoding="utf-8") as f:
+            self.prep_report = json.load(f)
+        self.volumes = self.prep_report.get("volumes", {})
+        self.qb = self.monitors.get("section.B.water_discharge")  # westward over the dam
 
-    # The slide and the lake as meshed by prep (Table 1: 270-300 million m3 of rock).
-    with open(os.path.join(run_dir, "build", "prep_report.json"), encoding="utf-8") as f:
-        prep_report = json.load(f)
-    volumes = prep_report.get("volumes", {})
-    slide = volumes.get("landslide", {})
-    # The data are calibrated to 270e6 m3, the bottom of the range: the raster is compared with
-    # Table 1, the mesh with the raster (next rows), so that the mesh's 1 % is not a failure.
-    q.append(vt.within("landslide volume (rasters of data/vajont)", slide.get("raster"), 270e6, 300e6, "m3",
-                       "270-300e6 (Table 1)", f"mesh {slide.get('mesh', float('nan')):.4g} m3"))
-    for part, v in sorted(volumes.items()):
-        q.append(vt.at_most(f"{part} volume, mesh vs raster", abs(v["relative_difference_percent"]), 1.0, "%",
-                            "raster-integrated (issue 5)"))
 
-    # Slide dynamics (Sec. 4.4) from the snapshots.
-    peak_speed = peak_time = duration = None
+def prep_volume_rows(run):
+    """The slide and the lake as meshed by prep (Table 1: 270-300 million m3 of rock). The data
+    are calibrated to 270e6 m3, the bottom of the range: the raster is compared with Table 1,
+    the mesh with the raster (next rows), so that the mesh's 1 % is not a failure."""
+    slide = run.volumes.get("landslide", {})
+    rows = [vt.within("landslide volume (rasters of data/vajont)", slide.get("raster"), 270e6, 300e6, "m3",
+                      "270-300e6 (Table 1)", f"mesh {slide.get('mesh', float('nan')):.4g} m3")]
+    for part, v in sorted(run.volumes.items()):
+        rows.append(vt.at_most(f"{part} volume, mesh vs raster", abs(v["relative_difference_percent"]), 1.0, "%",
+                               "raster-integrated (issue 5)"))
+    return rows
+
+
+def slide_not_stopped(run, p90, ts, k):
+    """Why a slide that peaked at snapshot k has no duration: how close it came to stopping,
+    whether it slowed down and started again (the demo: 2.1 m/s at 30 s, then 3-6 m/s to
+    100 s) or never slowed down, and what the standing rock does in the second half of the
+    time after the peak (the slide of the paper has stopped by then)."""
+    text = "the slide had not stopped by the end of the run"
+    if k + 1 >= len(p90):
+        return text
+    j = k + int(np.nanargmin(p90[k:]))
+    after = p90[j:]
+    text += (f": slowest {p90[j]:.2g} m/s at {ts[j]:.3g} s, then up to {np.nanmax(after):.2g} m/s, "
+             f"{p90[-1]:.2g} m/s at the end")
+    standing = standing_rock_note(run.monitors, run.snaps, run.rock, 0.5 * (ts[k] + ts[-1]))
+    return text + (f"; {standing}" if standing else "")
+
+
+def slide_peak_and_stop(run):
+    """(peak speed, its time, duration, why there is no duration) of the rock's 90th
+    percentile speed over the snapshots (Sec. 4.4)."""
     not_stopped = "the slide had not stopped by the end of the run"
-    if snaps:
-        p90 = np.array([s["rock_p90"] for s in snaps])
-        ts = np.array([s["time"] for s in snaps])
-        if np.isfinite(p90).any():
-            k = int(np.nanargmax(p90))
-            peak_speed, peak_time = float(p90[k]), float(ts[k])
-            later = np.nonzero(p90[k:] < STOPPED_SPEED)[0]
-            duration = float(ts[k + later[0]]) if len(later) else None
-            if duration is None and k + 1 < len(p90):
-                # How close it came, and whether it slowed down and started again (the demo:
-                # 2.1 m/s at 30 s, then 3-6 m/s to 100 s) or never slowed down.
-                j = k + int(np.nanargmin(p90[k:]))
-                after = p90[j:]
-                not_stopped += (f": slowest {p90[j]:.2g} m/s at {ts[j]:.3g} s, then up to {np.nanmax(after):.2g} m/s, "
-                                f"{p90[-1]:.2g} m/s at the end")
-                # The second half of the time after the peak: the slide of the paper has stopped by then.
-                standing = standing_rock_note(monitors, snaps, rock, 0.5 * (ts[k] + ts[-1]))
-                not_stopped += f"; {standing}" if standing else ""
+    if not run.snaps:
+        return None, None, None, not_stopped
+    p90 = np.array([s["rock_p90"] for s in run.snaps])
+    ts = np.array([s["time"] for s in run.snaps])
+    if not np.isfinite(p90).any():
+        return None, None, None, not_stopped
+    k = int(np.nanargmax(p90))
+    later = np.nonzero(p90[k:] < STOPPED_SPEED)[0]
+    if len(later):
+        return float(p90[k]), float(ts[k]), float(ts[k + later[0]]), not_stopped
+    return float(p90[k]), float(ts[k]), None, slide_not_stopped(run, p90, ts, k)
+
+
+def slide_rows(run):
+    """Peak speed, its time and the slide's duration (Sec. 4.4) from the snapshots."""
+    peak_speed, peak_time, duration, not_stopped = slide_peak_and_stop(run)
     never_moved = peak_speed is not None and peak_speed < STOPPED_SPEED
     why_not = f"the slide never moved (peak {peak_speed:.2g} m/s)" if never_moved else ""
     if never_moved:  # the time of a peak that is not one, and a stop without a start, mean nothing
         peak_time = duration = None
-    q.append(vt.within("slide peak speed (90th percentile of rock nodes)", peak_speed, 15, 30, "m/s",
-                       "15-30 (Table 1); front ~15, top 25-30 (Sec. 4.4)", basal_layer_note(prep_report)))
-    q.append(vt.within("time of slide peak speed", peak_time, 15, 25, "s", "15-25 (Sec. 4.4)", why_not))
-    q.append(vt.within("slide duration (90 % of rock below 2 m/s)", duration, 30, 45, "s",
-                       "30-45 (Table 1, Muller 1964); 30-35 (paper)",
-                       why_not or ("" if duration is not None else not_stopped)))
+    return [vt.within("slide peak speed (90th percentile of rock nodes)", peak_speed, 15, 30, "m/s",
+                      "15-30 (Table 1); front ~15, top 25-30 (Sec. 4.4)", basal_layer_note(run.prep_report)),
+            vt.within("time of slide peak speed", peak_time, 15, 25, "s", "15-25 (Sec. 4.4)", why_not),
+            vt.within("slide duration (90 % of rock below 2 m/s)", duration, 30, 45, "s",
+                      "30-45 (Table 1, Muller 1964); 30-35 (paper)",
+                      why_not or ("" if duration is not None else not_stopped))]
 
-    # The lake must stay at rest until the slide moves: water moving on its own would make
-    # the wave quantities below numbers of the solver's error, not of the slide.
+
+def lake_at_rest_row(run):
+    """The lake must stay at rest until the slide moves: water moving on its own would make
+    the wave quantities numbers of the solver's error, not of the slide."""
+    snaps = run.snaps
     still = water_speeds_before_the_slide(snaps)
     lake_speed = float(np.nanmax(still)) if still else None
     how = f"{len(still)} snapshots before the rock's 90th percentile first reaches {STILL_ROCK:g} m/s"
@@ -448,112 +473,179 @@ def main():
             lake_speed = float(np.percentile(first["water_speed"][far], 90))
         how = (f"the rock moved from the first snapshot on: the {int(far.sum())} water nodes farther than "
                f"{FAR_FROM_ROCK:g} m from the rock at t = {first['time']:g} s")
-    q.append(vt.at_most("lake at rest while the rock is still (water speed, 90th percentile)", lake_speed,
-                        STILL_WATER, "m/s", "0 (hydrostatic lake)", how))
-    lake_moved_alone = lake_speed is not None and lake_speed > STILL_WATER
-    caveat = "; the lake moved before the slide did: not the slide's wave" if lake_moved_alone else ""
+    return vt.at_most("lake at rest while the rock is still (water speed, 90th percentile)", lake_speed,
+                      STILL_WATER, "m/s", "0 (hydrostatic lake)", how)
 
-    first_wave_quantity = len(q)  # runup, dam and upstream wave follow
 
-    # Runup (Sec. 4.8): the water nodes of the snapshots; the map of post in the note.
-    maps = os.path.join(run_dir, "out", "maps")
+def runup_row(run):
+    """Runup (Sec. 4.8): the water nodes of the snapshots; the map of post in the note."""
+    maps = os.path.join(run.dir, "out", "maps")
     has_map = os.path.isfile(os.path.join(maps, "eta_max.tif"))
-    map_runup = north_flank_runup(maps, axis) if has_map else None
-    runup = highest_north_of(snaps, origin, axis) if snaps else None
-    q.append(vt.within("max runup on the north flank (highest water node)", runup, 900, 950, "m a.s.l.",
-                       "910 (paper); 200-250 m above the lake (Table 1)",
-                       f"eta_max map of post: {map_runup:.4g} m" if map_runup is not None else "no out/maps/eta_max.tif"))
+    map_runup = north_flank_runup(maps, run.axis) if has_map else None
+    runup = highest_north_of(run.snaps, run.origin, run.axis) if run.snaps else None
+    return vt.within("max runup on the north flank (highest water node)", runup, 900, 950, "m a.s.l.",
+                     "910 (paper); 200-250 m above the lake (Table 1)",
+                     f"eta_max map of post: {map_runup:.4g} m" if map_runup is not None else "no out/maps/eta_max.tif")
 
-    # Dam (Sec. 4.7).
-    overtop = first_overtopping(snaps, origin, dam_ring(case, run_dir), crest) if snaps else None
-    q.append(vt.near("first overtopping of the crest (water over or past the dam)", overtop, 12, 5, "s",
-                     "~12 (paper Fig. 20a)",
-                     f"snapshots every {case['output']['snapshot_interval']:g} s"
-                     if overtop is not None else "no water over or past the dam in the snapshots"))
-    qb = monitors.get("section.B.water_discharge")
+
+def overtopping_row(run):
+    """First overtopping (Sec. 4.7) from the snapshots."""
+    overtop = first_overtopping(run.snaps, run.origin, run.dam, run.crest) if run.snaps else None
+    return vt.near("first overtopping of the crest (water over or past the dam)", overtop, 12, 5, "s",
+                   "~12 (paper Fig. 20a)",
+                   f"snapshots every {run.case['output']['snapshot_interval']:g} s"
+                   if overtop is not None else "no water over or past the dam in the snapshots")
+
+
+def peak_discharge_row(run):
+    """Peak discharge at B (Table 1), with the head over the crest that drives it."""
+    qb, t, crest = run.qb, run.t, run.crest
     peak_q = float(np.nanmax(qb)) if qb is not None and np.isfinite(qb).any() else None
-    at_dam = highest_at_dam(snaps, origin, dam_ring(case, run_dir), 0.5 * mesh_size) if snaps else None
+    at_dam = highest_at_dam(run.snaps, run.origin, run.dam, 0.5 * run.mesh_size) if run.snaps else None
     head = (f"; highest water node at the dam {at_dam[0]:.4g} m a.s.l. at {at_dam[1]:.3g} s ({at_dam[0] - crest:+.3g} m "
             f"over the crest; the paper's Fig. 20a: ~120 m)") if at_dam else ""
-    q.append(vt.within("peak discharge over the dam (section B)", peak_q, 5e4, 2e5, "m3/s",
-                       "~1e5 (Table 1, Viparelli & Merla 1968)",
-                       (f"at {t[int(np.nanargmax(qb))]:.3g} s; " if peak_q is not None and peak_q > 0
-                        else "no water over the crest at B in any step; " if peak_q is not None else "")
-                       + "accepted within a factor 2" + head))
-    volume_over = float(np.trapz(np.clip(np.nan_to_num(qb), 0, None), t)) if qb is not None else None
-    q.append(vt.within("overtopped volume (integral of Q+ at B)", volume_over, 25e6, 50e6, "m3",
-                       "~25e6 (Table 1, Selli & Trevisan 1964)", overtopping_note(t, qb, snaps)))
+    return vt.within("peak discharge over the dam (section B)", peak_q, 5e4, 2e5, "m3/s",
+                     "~1e5 (Table 1, Viparelli & Merla 1968)",
+                     (f"at {t[int(np.nanargmax(qb))]:.3g} s; " if peak_q is not None and peak_q > 0
+                      else "no water over the crest at B in any step; " if peak_q is not None else "")
+                     + "accepted within a factor 2" + head)
 
-    # Upstream wave (Sec. 4.6): highest water node near each section line.
+
+def overtopped_volume_row(run):
+    """The time integral of B's positive discharge over every step (Table 1)."""
+    qb, t = run.qb, run.t
+    volume_over = float(np.trapz(np.clip(np.nan_to_num(qb), 0, None), t)) if qb is not None else None
+    return vt.within("overtopped volume (integral of Q+ at B)", volume_over, 25e6, 50e6, "m3",
+                     "~25e6 (Table 1, Selli & Trevisan 1964)", overtopping_note(t, qb, run.snaps))
+
+
+def upstream_wave(run):
+    """Per section F, G, H: the highest water node near its line in each snapshot (Sec. 4.6)."""
     wave = {}
     for s in "FGH":
-        line = next(x["line"] for x in case["sections"] if x["name"] == s)
-        wave[s] = highest_near_line(snaps, origin, line, 0.5 * mesh_size)
-        top = series_max(wave[s])
-        q.append(vt.at_least(f"wave at section {s} (highest water node above {level:g} m)",
-                             None if top is None else top - level, 40, "m", "> 40 (Sec. 4.6, Fig. 19)",
-                             f"water nodes within {0.5 * mesh_size:g} m of the line"))
+        line = next(x["line"] for x in run.case["sections"] if x["name"] == s)
+        wave[s] = highest_near_line(run.snaps, run.origin, line, 0.5 * run.mesh_size)
+    return wave
 
-    if lake_moved_alone:  # a coincidence with the paper is not a pass
-        for entry in q[first_wave_quantity:]:
-            entry["pass"] = False
-            entry["note"] = (entry["note"] + caveat).lstrip("; ")
 
-    # Volume conservation (issue 7): every step from the monitors, against prep's mesh volume.
-    # Nodes that leave the domain (over the dam and down the valley past the AOI's edge, or out
-    # of the lake over its east edge) are removed by the run and their volume counted
-    # (escaped_volume.* columns): that water left, it was not lost, and is added back. Only as
-    # much as has crossed the dam (the integral of Q+ at B) or the east edge by then is
-    # credited, so that water lost some other way still shows as a loss.
-    start_volume = {water: volumes.get(water_part, {}).get("mesh"), rock: volumes.get(rock_part, {}).get("mesh")}
+def upstream_wave_rows(run, wave):
+    rows = []
+    for s, series in wave.items():
+        top = series_max(series)
+        rows.append(vt.at_least(f"wave at section {s} (highest water node above {run.level:g} m)",
+                                None if top is None else top - run.level, 40, "m", "> 40 (Sec. 4.6, Fig. 19)",
+                                f"water nodes within {0.5 * run.mesh_size:g} m of the line"))
+    return rows
+
+
+def fail_as_not_the_slides(rows):
+    """A lake that moved before the slide did makes the wave rows no measure of the slide's
+    wave: a coincidence with the paper is not a pass."""
+    for entry in rows:
+        entry["pass"] = False
+        entry["note"] = (entry["note"] + "; the lake moved before the slide did: not the slide's wave").lstrip("; ")
+    return rows
+
+
+def start_volumes(run):
+    """Each material's volume at t = 0: prep's mesh volume of its part."""
+    return {run.water: run.volumes.get(run.water_part, {}).get("mesh"),
+            run.rock: run.volumes.get(run.rock_part, {}).get("mesh")}
+
+
+def left_the_domain(run):
+    """Per step, the water that has left the domain by then (None without section B): what
+    crossed the dam (the integral of Q+ at B) and what the wave carried east out of the domain
+    where the AOI cuts the lake (the net eastward flow through section east_edge: water that
+    sloshes out and back counts nothing)."""
+    t, qb = run.t, run.qb
+
     def cumulative(q):
         return np.concatenate([[0.0], np.cumsum(0.5 * (q[1:] + q[:-1]) * np.diff(t))])
     over_dam = cumulative(np.clip(np.nan_to_num(qb), 0, None)) if qb is not None and len(t) else None
-    # And what the wave carried east out of the domain where the AOI cuts the lake (the net
-    # eastward flow through section east_edge: water that sloshes out and back counts nothing).
-    qe = monitors.get("section.east_edge.water_discharge")
+    qe = run.monitors.get("section.east_edge.water_discharge")
     if over_dam is not None and qe is not None:
         over_dam = over_dam + np.maximum(0.0, -cumulative(np.nan_to_num(qe)))
+    return over_dam
+
+
+def held_volumes(run):
+    """Per material with a monitor column: (volume per step + the escaped volume credited,
+    escaped by the end, credited by the end). Nodes that leave the domain (over the dam and
+    down the valley past the AOI's edge, or out of the lake over its east edge) are removed by
+    the run and their volume counted (escaped_volume.* columns): that water left, it was not
+    lost, and is added back. Only as much as has left across the dam or the east edge by then
+    (left_the_domain) is credited, so that water lost some other way still shows as a loss."""
+    monitors, t = run.monitors, run.t
+    gone = left_the_domain(run)
     held = {}
-    for material in (water, rock):
+    for material in (run.water, run.rock):
         column = f"volume.{material}"
         if column not in monitors:
             continue
         escaped = monitors.get(f"escaped_volume.{material}", np.zeros_like(t))
-        credited = np.minimum(escaped, over_dam) if material == water and over_dam is not None else 0.0 * escaped
+        credited = np.minimum(escaped, gone) if material == run.water and gone is not None else 0.0 * escaped
         held[material] = (monitors[column] + credited, float(escaped[-1]) if len(escaped) else 0.0,
                           float(credited[-1]) if len(escaped) else 0.0)
-    for material in (water, rock):
+    return held
+
+
+def volume_rows(run, start_volume):
+    """Volume conservation (issue 7): every step from the monitors against prep's mesh volume,
+    per material and for water and rock together (a real loss, or volume moved between the
+    materials by the rule that gives a mixed element one material?)."""
+    held = held_volumes(run)
+    rows = []
+    for material in (run.water, run.rock):
         column = f"volume.{material}"
-        if column in monitors:
+        if column in run.monitors:
             series, escaped, credited = held[material]
             drift = volume_drift(series, start_volume[material])
             source = (f"monitor column {column} + escaped volume that crossed the dam or the east edge, every step, against "
                       f"prep's mesh volume; escaped by the end {escaped:.3g} m3, credited {credited:.3g} m3")
         else:
-            drift = volume_drift([s["volume_" + ("rock" if material == rock else "water")] for s in snaps])
-            source = f"element volumes of {len(snaps)} snapshots"
-        q.append(vt.at_most(f"volume change of {material} over the run (max)", drift, 2.0, "%",
-                            "conserved (issue 7)", source))
-
-    # Water and rock together: a real loss, or volume moved between the materials by the rule
-    # that gives a mixed element one material?
-    both = [f"volume.{water}", f"volume.{rock}"]
-    if all(c in monitors for c in both) and all(start_volume.values()):
-        drift = volume_drift(held[water][0] + held[rock][0], sum(start_volume.values()))
+            drift = volume_drift([s["volume_" + ("rock" if material == run.rock else "water")] for s in run.snaps])
+            source = f"element volumes of {len(run.snaps)} snapshots"
+        rows.append(vt.at_most(f"volume change of {material} over the run (max)", drift, 2.0, "%",
+                               "conserved (issue 7)", source))
+    both = [f"volume.{run.water}", f"volume.{run.rock}"]
+    if all(c in run.monitors for c in both) and all(start_volume.values()):
+        drift = volume_drift(held[run.water][0] + held[run.rock][0], sum(start_volume.values()))
         source = "monitor columns + escaped volume that crossed the dam or the east edge, every step, against prep's mesh volumes"
     else:
-        drift = volume_drift([s["volume_rock"] + s["volume_water"] for s in snaps])
+        drift = volume_drift([s["volume_rock"] + s["volume_water"] for s in run.snaps])
         source = "snapshots"
-    q.append(vt.at_most("volume change of water + rock over the run (max)", drift, 2.0, "%",
-                        "conserved (issue 7)", source))
+    rows.append(vt.at_most("volume change of water + rock over the run (max)", drift, 2.0, "%",
+                           "conserved (issue 7)", source))
+    return rows
 
-    plots = plot(os.path.join(run_dir, "out", "validation"), monitors, snaps, wave, start_volume, level, crest)
+
+def quantities(run):
+    """Every row of the table, in its order (the docstring at the top), and the upstream wave
+    series (for the plots)."""
+    lake = lake_at_rest_row(run)
+    wave = upstream_wave(run)
+    wave_rows = [runup_row(run), overtopping_row(run), peak_discharge_row(run), overtopped_volume_row(run),
+                 *upstream_wave_rows(run, wave)]
+    if lake["ours"] is not None and lake["ours"] > STILL_WATER:
+        fail_as_not_the_slides(wave_rows)
+    return prep_volume_rows(run) + slide_rows(run) + [lake] + wave_rows + volume_rows(run, start_volumes(run)), wave
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    run_dir, out_json = sys.argv[1], sys.argv[2]
+    run = Run(run_dir)
+    q, wave = quantities(run)
+    t = run.t
+    plots = plot(os.path.join(run_dir, "out", "validation"), run.monitors, run.snaps, wave, start_volumes(run),
+                 run.level, run.crest)
     resources = vt.stage_resources(os.path.join(run_dir, "logs"))
     vt.write_validation(
         out_json, "vajont", os.path.basename(os.path.normpath(run_dir)), q,
-        reference=PAPER, mesh_size_m=case["mesh"]["size"], end_time_s=float(t[-1]) if len(t) else None,
-        run=vt.run_status(run_dir, case["solver"]["end_time"]),
+        reference=PAPER, mesh_size_m=run.case["mesh"]["size"], end_time_s=float(t[-1]) if len(t) else None,
+        run=vt.run_status(run_dir, run.case["solver"]["end_time"]),
         steps=int(len(t) - 1), resources=resources,
         plots=[os.path.relpath(p, os.path.dirname(os.path.abspath(out_json)) + "/..") for p in plots])
 

@@ -336,6 +336,8 @@ def describe_stage(run_name, stage, figures):
         text += f", {figures['peak_memory_mb']:.0f} MB peak"
     if figures.get("cpu_percent") is not None:
         text += f", {figures['cpu_percent']} % CPU"
+    if figures.get("partial"):
+        text += f", partial run: {figures['pieces']} piece{'s' if figures['pieces'] != 1 else ''} summed"
     return text + (f" (`{figures['command']}`)" if figures.get("command") else "")
 
 

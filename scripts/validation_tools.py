@@ -63,6 +63,9 @@ _WALL = re.compile(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (.*)")
 _RSS = re.compile(r"Maximum resident set size \(kbytes\): (\d+)")
 _COMMAND = re.compile(r'Command being timed: "(.*)"')
 _CPU = re.compile(r"Percent of CPU this job got: (\d+)%")
+_USER = re.compile(r"User time \(seconds\): ([\d.]+)")
+_SYSTEM = re.compile(r"System time \(seconds\): ([\d.]+)")
+_RESTART_LOG = re.compile(r"run-partial-restart(?:-(\d+))?\.time")
 
 
 def _seconds(clock):
@@ -82,20 +85,64 @@ def _portable(command):
                      if not (i > 0 and w.startswith("--progress"))])
 
 
+def read_time_log(path):
+    """The figures of one `/usr/bin/time -v` log: wall time (s), CPU time (user + system, s),
+    the share of a CPU the job got (%), peak memory (MB) and the command (no machine paths)."""
+    with open(path, encoding="utf-8", errors="replace") as f:
+        text = f.read()
+    wall, rss, command, cpu = _WALL.search(text), _RSS.search(text), _COMMAND.search(text), _CPU.search(text)
+    user, system = _USER.search(text), _SYSTEM.search(text)
+    return {"wall_seconds": _seconds(wall.group(1)) if wall else None,
+            "peak_memory_mb": int(rss.group(1)) / 1024.0 if rss else None,
+            "cpu_percent": int(cpu.group(1)) if cpu else None,
+            "cpu_seconds": float(user.group(1)) + float(system.group(1)) if user and system else None,
+            "command": _portable(command.group(1)) if command else None}
+
+
+def partial_run_logs(log_dir):
+    """The time logs of a run made in pieces by cases/vajont's `run-partial` target, in order:
+    run-partial.time (the first piece), then run-partial-restart.time, run-partial-restart-2.time,
+    ... (each RESTART=1 piece goes on from the previous one's checkpoint)."""
+    first = os.path.join(log_dir, "run-partial.time")
+    if not os.path.isfile(first):
+        return []
+    restarts = []
+    for name in os.listdir(log_dir):
+        match = _RESTART_LOG.fullmatch(name)
+        if match:
+            restarts.append((int(match.group(1) or 1), os.path.join(log_dir, name)))
+    return [first] + [path for _, path in sorted(restarts)]
+
+
+def partial_run_resources(log_dir):
+    """The run stage of a partial run, summed over its pieces (partial_run_logs): wall and CPU
+    time added, the CPU share of the sum, the largest peak memory, the number of pieces and
+    the first piece's command; marked partial. None when there is no partial run log."""
+    pieces = [read_time_log(path) for path in partial_run_logs(log_dir)]
+    if not pieces:
+        return None
+
+    def total(key):
+        values = [p[key] for p in pieces]
+        return None if any(v is None for v in values) else round(sum(values), 3)  # the logs' 0.01 s, no float noise
+    wall, cpu = total("wall_seconds"), total("cpu_seconds")
+    memory = [p["peak_memory_mb"] for p in pieces if p["peak_memory_mb"] is not None]
+    return {"wall_seconds": wall, "peak_memory_mb": max(memory) if memory else None,
+            "cpu_percent": round(100.0 * cpu / wall) if wall and cpu is not None else None,
+            "cpu_seconds": cpu, "command": pieces[0]["command"], "partial": True, "pieces": len(pieces)}
+
+
 def stage_resources(log_dir, stages=("prep", "run", "post")):
-    """Wall time (s) and peak memory (MB) of each stage from its `/usr/bin/time -v` log."""
+    """The figures of each stage from its `/usr/bin/time -v` log (read_time_log). A run
+    stage without its completion stamp (logs/run.time) but with partial run logs gets the
+    partial run's figures (partial_run_resources), marked partial."""
     resources = {}
     for stage in stages:
         path = os.path.join(log_dir, stage + ".time")
-        if not os.path.exists(path):
-            continue
-        with open(path, encoding="utf-8", errors="replace") as f:
-            text = f.read()
-        wall, rss, command, cpu = _WALL.search(text), _RSS.search(text), _COMMAND.search(text), _CPU.search(text)
-        resources[stage] = {"wall_seconds": _seconds(wall.group(1)) if wall else None,
-                            "peak_memory_mb": int(rss.group(1)) / 1024.0 if rss else None,
-                            "cpu_percent": int(cpu.group(1)) if cpu else None,
-                            "command": _portable(command.group(1)) if command else None}
+        figures = read_time_log(path) if os.path.exists(path) else (
+            partial_run_resources(log_dir) if stage == "run" else None)
+        if figures is not None:
+            resources[stage] = figures
     return resources
 
 
@@ -132,6 +179,9 @@ def write_validation(path, case, resolution, quantities, **extra):
         f" (PARTIAL: the run stopped at t = {run.get('reached_time_s')} s of {run.get('end_time_s')} s)")
     print(f"{case} ({resolution}){partial}: {len(quantities) - len(failed)}/{len(quantities)} quantities pass"
           + (f"; failing: {', '.join(failed)}" if failed else ""))
+    run_figures = document.get("resources", {}).get("run") or {}
+    if run_figures.get("partial") and run_figures.get("wall_seconds") is not None:
+        print(f"  run: {describe_resources(run_figures)}")
 
 
 def format_table(document):
@@ -151,10 +201,23 @@ def format_table(document):
         lines.append(f"  PARTIAL: the run stopped at t = {run.get('reached_time_s')} s of {run.get('end_time_s')} s")
     for stage, r in document.get("resources", {}).items():
         if r.get("wall_seconds") is not None:
-            lines.append(f"  {stage}: {r['wall_seconds']:.1f} s wall, {r['peak_memory_mb']:.0f} MB peak memory"
-                         + (f", {r['cpu_percent']} % CPU" if r.get("cpu_percent") is not None else "")
-                         + (f" ({r['command']})" if r.get("command") else ""))
+            lines.append(f"  {stage}: {describe_resources(r)}" + (f" ({r['command']})" if r.get("command") else ""))
     return "\n".join(lines)
+
+
+def describe_resources(figures):
+    """One stage's figures as text: wall time, CPU, peak memory, and for a partial run over how
+    many pieces they were summed."""
+    text = f"{figures['wall_seconds']:.1f} s wall"
+    if figures.get("cpu_seconds") is not None:
+        text += f", {figures['cpu_seconds']:.1f} s CPU"
+    if figures.get("cpu_percent") is not None:
+        text += f" ({figures['cpu_percent']} %)"
+    if figures.get("peak_memory_mb") is not None:
+        text += f", {figures['peak_memory_mb']:.0f} MB peak memory"
+    if figures.get("partial"):
+        text += f"; partial run, {figures['pieces']} piece{'s' if figures['pieces'] != 1 else ''} summed"
+    return text
 
 
 if __name__ == "__main__":

@@ -41,9 +41,9 @@ VALIDATE := validate.py
 #   make RES=medium validate-partial                             the table of what it wrote
 # With END_TIME set, the variant also gets DT (the largest step: a choice for this machine, not
 # the case's; empty keeps the variant's) and a checkpoint every CHECKPOINT s of event, so that
-# a stopped run (Ctrl-C, SIGTERM) goes on with RESTART=1. The run's /usr/bin/time -v log is
-# logs/run-partial.time (run-partial-restart.time): never the stage's completion stamp
-# logs/run.time, which run-partial removes, so validate.py marks the table partial and a later
+# a stopped run (Ctrl-C, SIGTERM) goes on with RESTART=1. The run's /usr/bin/time -v logs are
+# logs/run-partial.time, run-partial-restart.time, ... (one a piece: below), never the stage's
+# completion stamp logs/run.time, which run-partial removes, so validate.py marks the table partial and a later
 # `make RES=...` runs the whole event again (its variant's text differs, so it re-meshes too).
 # Without END_TIME nothing here changes the stages (the demo's `make` is the same).
 DT ?=
@@ -64,9 +64,15 @@ include ../pipeline.mk
 $(R)/case.toml: FORCE
 FORCE:
 
+# Each piece keeps its own time log, so that validate.py reports the whole run (wall, CPU and
+# peak memory over the pieces): run-partial.time, then run-partial-restart.time,
+# run-partial-restart-2.time, ... A run from the start removes the pieces of the run before.
+RESTART_LOGS := $(wildcard $(R)/logs/run-partial-restart*.time)
+PARTIAL_LOG := $(R)/logs/run-partial$(if $(RESTART),-restart$(if $(RESTART_LOGS),-$(words 1 $(RESTART_LOGS)))).time
+
 run-partial: $(R)/logs/prep.time $(R)/case.toml
 	@test -n "$(END_TIME)" || { echo "run-partial: set END_TIME=SECONDS (and DT=, RESTART=1)" >&2; exit 2; }
-	rm -f $(R)/logs/run.time
-	$(TIME) $(R)/logs/run-partial$(if $(RESTART),-restart).time $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) \
+	rm -f $(R)/logs/run.time $(if $(RESTART),,$(RESTART_LOGS))
+	$(TIME) $(PARTIAL_LOG) $(SLIDEWAVE) run $(SLIDEWAVE_FLAGS) \
 	  $(if $(THREADS),--threads $(THREADS)) $(if $(RESTART),--restart) --end-time $(END_TIME) \
 	  $(RUN_FLAGS) $(R)/case.toml

@@ -46,6 +46,9 @@ here from those files; the references and accepted ranges are the paper's and Ta
                         Issue 7: within 2 %.
 
 Plots (out/validation/*.png): slide speed, dam level and hydrograph, levels at F, G, H, volumes.
+Resources: each stage's wall time, CPU and peak memory from logs/*.time; a run stopped before
+its end (`make run-partial`, with RESTART=1 pieces) is reported summed over its pieces, marked
+partial (validation_tools.partial_run_resources).
 Needs Debian's python3 with numpy, h5py, matplotlib and GDAL (scripts/setup installs them).
 """
 import glob

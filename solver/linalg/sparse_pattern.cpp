@@ -5,8 +5,123 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace slidewave::solver::linalg {
+
+namespace {
+
+// The contiguous block of [0, n) that thread `id` of `threads` takes (the same blocks as a
+// static schedule would give: what each thread writes depends only on its block).
+std::pair<int, int> thread_block(int n, int id, int threads) {
+  const auto bound = [&](int k) { return static_cast<int>(static_cast<long long>(n) * k / threads); };
+  return {bound(id), bound(id + 1)};
+}
+
+// Node -> elements (compressed rows, each node's elements in element order) and the node's
+// local index in each. Threads count and fill contiguous blocks of elements: node a's entries
+// from block t follow those of blocks < t, so the lists are in element order whatever the
+// thread count.
+template <int NPE>
+void node_element_lists(int n_nodes, const std::vector<std::array<std::int32_t, NPE>>& element_nodes, std::vector<int>& start,
+                        std::vector<std::int32_t>& node_elements, std::vector<std::uint8_t>& node_local) {
+  const int n_elements = static_cast<int>(element_nodes.size());
+  const auto n = static_cast<std::size_t>(n_nodes);
+  start.assign(n + 1, 0);
+  std::vector<int> counts;  // thread t's count of node a at [t * n + a], then its first position
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+#pragma omp single
+    counts.assign(static_cast<std::size_t>(threads) * n, 0);
+    const auto [first, last] = thread_block(n_elements, id, threads);
+    int* mine = counts.data() + static_cast<std::size_t>(id) * n;
+    for (int e = first; e < last; ++e)
+      for (const int node : element_nodes[static_cast<std::size_t>(e)]) ++mine[node];
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (int a = 0; a < n_nodes; ++a) {
+      int total = 0;
+      for (int t = 0; t < threads; ++t) total += counts[static_cast<std::size_t>(t) * n + static_cast<std::size_t>(a)];
+      start[static_cast<std::size_t>(a) + 1] = total;
+    }
+#pragma omp single
+    {
+      for (std::size_t a = 0; a < n; ++a) start[a + 1] += start[a];
+      node_elements.resize(static_cast<std::size_t>(start[n]));
+      node_local.resize(node_elements.size());
+    }
+#pragma omp for schedule(static)
+    for (int a = 0; a < n_nodes; ++a) {
+      int position = start[static_cast<std::size_t>(a)];
+      for (int t = 0; t < threads; ++t) {
+        int& count = counts[static_cast<std::size_t>(t) * n + static_cast<std::size_t>(a)];
+        const int c = count;
+        count = position;
+        position += c;
+      }
+    }
+    for (int e = first; e < last; ++e)
+      for (int la = 0; la < NPE; ++la) {
+        const int k = mine[element_nodes[static_cast<std::size_t>(e)][static_cast<std::size_t>(la)]]++;
+        node_elements[static_cast<std::size_t>(k)] = e;
+        node_local[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(la);
+      }
+  }
+}
+
+// Each node's neighbours (the union of its elements' nodes, sorted; compressed rows) and,
+// for each element and local node, where the element's nodes are among that node's
+// neighbours (element_offsets). A thread takes a block of nodes and keeps their lists in its
+// own buffer, finding repeats by marking the nodes already listed for the current node, then
+// copies them to their place; the offsets of a node's elements are written by its thread only.
+template <int NPE>
+void neighbour_lists(int n_nodes, const std::vector<std::array<std::int32_t, NPE>>& element_nodes, const std::vector<int>& node_element_start,
+                     const std::vector<std::int32_t>& node_elements, const std::vector<std::uint8_t>& node_local,
+                     std::vector<int>& neighbour_start, std::vector<std::int32_t>& neighbours, std::vector<std::uint16_t>& element_offsets) {
+  const auto n = static_cast<std::size_t>(n_nodes);
+  neighbour_start.assign(n + 1, 0);
+  element_offsets.resize(element_nodes.size() * NPE * NPE);
+  bool too_many = false;
+#pragma omp parallel reduction(|| : too_many)
+  {
+    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+    const auto [first, last] = thread_block(n_nodes, id, threads);
+    std::vector<std::int32_t> mark(n, -1), mine;
+    std::vector<std::uint16_t> offset(n, 0);  // a neighbour's index in the current node's list
+    for (int a = first; a < last; ++a) {
+      const std::size_t begin = mine.size();
+      const auto k_begin = static_cast<std::size_t>(node_element_start[a]), k_end = static_cast<std::size_t>(node_element_start[a + 1]);
+      for (std::size_t k = k_begin; k < k_end; ++k)
+        for (const int node : element_nodes[static_cast<std::size_t>(node_elements[k])])
+          if (mark[static_cast<std::size_t>(node)] != a) {
+            mark[static_cast<std::size_t>(node)] = a;
+            mine.push_back(node);
+          }
+      if (mine.size() == begin) mine.push_back(a);  // an unconnected node keeps its diagonal
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(begin), mine.end());
+      const std::size_t count = mine.size() - begin;
+      too_many = too_many || count > std::numeric_limits<std::uint16_t>::max();
+      neighbour_start[static_cast<std::size_t>(a) + 1] = static_cast<int>(count);
+      for (std::size_t j = 0; j < count; ++j) offset[static_cast<std::size_t>(mine[begin + j])] = static_cast<std::uint16_t>(j);
+      for (std::size_t k = k_begin; k < k_end; ++k) {
+        const auto e = static_cast<std::size_t>(node_elements[k]);
+        std::uint16_t* offsets = element_offsets.data() + (e * NPE + node_local[k]) * NPE;
+        for (int lb = 0; lb < NPE; ++lb) offsets[lb] = offset[static_cast<std::size_t>(element_nodes[e][static_cast<std::size_t>(lb)])];
+      }
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t a = 0; a < n; ++a) neighbour_start[a + 1] += neighbour_start[a];
+      neighbours.resize(static_cast<std::size_t>(neighbour_start[n]));
+    }
+    std::copy(mine.begin(), mine.end(), neighbours.begin() + neighbour_start[static_cast<std::size_t>(first)]);
+  }
+  if (too_many) throw std::length_error("AssemblyPattern: a node with more than 65535 neighbours");
+}
+
+}  // namespace
 
 template <int NPE>
 void AssemblyPattern<NPE>::build(int n_active_nodes, int block,
@@ -17,74 +132,37 @@ void AssemblyPattern<NPE>::build(int n_active_nodes, int block,
   connectivity_.reset();  // the previous mesh's arrays go before the new ones are allocated
   auto connectivity = std::make_shared<Connectivity>();
   auto& c = *connectivity;
-
-  // Node -> elements (CSR), then each node's neighbours: the union of its elements' nodes.
-  auto& node_element_start = c.node_element_start;
-  auto& node_elements = c.node_elements;
-  node_element_start.assign(static_cast<std::size_t>(n_nodes_) + 1, 0);
-  for (const auto& element : element_nodes)
-    for (int node : element) ++node_element_start[static_cast<std::size_t>(node) + 1];
-  for (int a = 0; a < n_nodes_; ++a) node_element_start[a + 1] += node_element_start[a];
-  node_elements.resize(static_cast<std::size_t>(node_element_start[n_nodes_]));
-  c.node_local.resize(node_elements.size());
-  {
-    std::vector<int> fill(node_element_start.begin(), node_element_start.end() - 1);
-    for (int e = 0; e < n_elements; ++e)
-      for (int la = 0; la < NPE; ++la) {
-        const int k = fill[element_nodes[e][la]]++;
-        node_elements[k] = e;
-        c.node_local[k] = static_cast<std::uint8_t>(la);
-      }
-  }
-  std::vector<std::vector<std::int32_t>> neighbours(static_cast<std::size_t>(n_nodes_));
-#pragma omp parallel for schedule(static)
-  for (int a = 0; a < n_nodes_; ++a) {
-    auto& list = neighbours[a];
-    for (int k = node_element_start[a]; k < node_element_start[a + 1]; ++k)
-      for (int node : element_nodes[node_elements[k]]) list.push_back(node);
-    if (list.empty()) list.push_back(a);  // an unconnected node keeps its diagonal
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
-
-  c.neighbour_start.assign(static_cast<std::size_t>(n_nodes_) + 1, 0);
-  for (int a = 0; a < n_nodes_; ++a) {
-    if (neighbours[a].size() > std::numeric_limits<std::uint16_t>::max())
-      throw std::length_error("AssemblyPattern: a node with more than 65535 neighbours");
-    c.neighbour_start[a + 1] = c.neighbour_start[a] + static_cast<int>(neighbours[a].size());
-  }
-  c.neighbours.resize(static_cast<std::size_t>(c.neighbour_start[n_nodes_]));
-  for (int a = 0; a < n_nodes_; ++a) std::copy(neighbours[a].begin(), neighbours[a].end(), c.neighbours.begin() + c.neighbour_start[a]);
-
-  c.element_offsets.resize(static_cast<std::size_t>(n_elements) * NPE * NPE);
-#pragma omp parallel for schedule(static)
-  for (int e = 0; e < n_elements; ++e) {
-    for (int la = 0; la < NPE; ++la) {
-      const auto& list = neighbours[element_nodes[e][la]];
-      for (int lb = 0; lb < NPE; ++lb) {
-        const auto it = std::lower_bound(list.begin(), list.end(), element_nodes[e][lb]);
-        c.element_offsets[(static_cast<std::size_t>(e) * NPE + la) * NPE + lb] = static_cast<std::uint16_t>(it - list.begin());
-      }
-    }
-  }
+  // The pattern is rebuilt at every remesh, all of it on the threads (at 207k 3D nodes the
+  // build with one list per node and a sort of each node's element nodes was 1.25 s of the
+  // 1-thread step's 4.1 s remesh CPU, serial parts included; bench/solver/README.md, session 9).
+  node_element_lists<NPE>(n_nodes_, element_nodes, c.node_element_start, c.node_elements, c.node_local);
+  neighbour_lists<NPE>(n_nodes_, element_nodes, c.node_element_start, c.node_elements, c.node_local, c.neighbour_start, c.neighbours,
+                       c.element_offsets);
   // Storage slots (slot() in the header): each range's elements by their smallest node, then
-  // by element (a counting sort: deterministic, O(elements + nodes) per range).
+  // by element (a counting sort: deterministic, O(elements + nodes) per range; the ranges
+  // are independent, one per thread at a time).
   if (storage_range > 0 && n_elements > 0) {
     c.storage_range = storage_range;
     c.element_slot.resize(static_cast<std::size_t>(n_elements));
     c.slot_element.resize(static_cast<std::size_t>(n_elements));
-    std::vector<int> count;
-    for (int first = 0; first < n_elements; first += storage_range) {
-      const int last = std::min(n_elements, first + storage_range);
-      count.assign(static_cast<std::size_t>(n_nodes_) + 1, 0);
-      auto smallest = [&](int e) { return *std::min_element(element_nodes[e].begin(), element_nodes[e].end()); };
-      for (int e = first; e < last; ++e) ++count[static_cast<std::size_t>(smallest(e)) + 1];
-      count[0] = first;
-      for (int a = 0; a < n_nodes_; ++a) count[a + 1] += count[a];
-      for (int e = first; e < last; ++e) {
-        const int s = count[static_cast<std::size_t>(smallest(e))]++;
-        c.element_slot[static_cast<std::size_t>(e)] = s;
-        c.slot_element[static_cast<std::size_t>(s)] = e;
+    const int ranges = (n_elements - 1) / storage_range + 1;
+#pragma omp parallel
+    {
+      std::vector<int> count;
+#pragma omp for schedule(dynamic, 1)
+      for (int r = 0; r < ranges; ++r) {
+        const int first = r * storage_range;
+        const int last = std::min(n_elements, first + storage_range);
+        count.assign(static_cast<std::size_t>(n_nodes_) + 1, 0);
+        auto smallest = [&](int e) { return *std::min_element(element_nodes[e].begin(), element_nodes[e].end()); };
+        for (int e = first; e < last; ++e) ++count[static_cast<std::size_t>(smallest(e)) + 1];
+        count[0] = first;
+        for (int a = 0; a < n_nodes_; ++a) count[a + 1] += count[a];
+        for (int e = first; e < last; ++e) {
+          const int s = count[static_cast<std::size_t>(smallest(e))]++;
+          c.element_slot[static_cast<std::size_t>(e)] = s;
+          c.slot_element[static_cast<std::size_t>(s)] = e;
+        }
       }
     }
   }
@@ -125,13 +203,18 @@ SparseMatrix AssemblyPattern<NPE>::make_matrix() const {
   int* inner = matrix.innerIndexPtr();
   if (!connectivity_) return matrix;
   const auto& c = *connectivity_;
-  for (int a = 0; a < n_nodes_; ++a)
+  // Rows on the threads: at 207k 3D nodes K holds 30M entries, and its column indices and
+  // zeros were 0.43 s of serial writes (and page faults) at every remesh.
+  double* values = matrix.valuePtr();
+#pragma omp parallel for schedule(static)
+  for (int a = 0; a < n_nodes_; ++a) {
+    std::fill(values + row_start_[a], values + row_start_[a + 1], 0.0);
     for (int i = 0; i < block_; ++i) {
       int* row = inner + row_start_[a] + i * row_length_[a];
       for (int k = c.neighbour_start[a]; k < c.neighbour_start[a + 1]; ++k)
         for (int j = 0; j < block_; ++j) *row++ = c.neighbours[static_cast<std::size_t>(k)] * block_ + j;
     }
-  std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
+  }
   return matrix;
 }
 

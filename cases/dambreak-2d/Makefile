@@ -9,8 +9,11 @@
 RESOLUTIONS := coarse demo medium medium-scheme fine demo-dt2
 RES ?= medium
 # a = 0.05715 m: h = a/6, a/10, a/20 (dambreak.geo), a/40.
-VARIANT_coarse := mesh.size=0.009525
-VARIANT_demo := mesh.size=0.005715
+# coarse and demo are the 2D runs ../dambreak-3d compares with at a/6 and a/10: the same
+# remesh rules as the 3D case, whose case.toml sets solver.wall_touch_distance = 0.6 (the
+# new-wall-cells rule; ../dambreak-3d/README.md, session 9).
+VARIANT_coarse := mesh.size=0.009525 solver.wall_touch_distance=0.6
+VARIANT_demo := mesh.size=0.005715 solver.wall_touch_distance=0.6
 # medium: the remesher restores the initial water volume, as the production cases do
 # (../vajont): the FIC continuity loses volume at O(dt) where the flow accelerates (README,
 # "Where the volume goes"), 11% by the fall back at dt = 1 ms. Every other resolution

@@ -71,7 +71,7 @@ std::vector<ProbeValues<Dim>> ProbeSampler<Dim>::sample(const ParticleMesh<Dim>&
         continue;
       }
       if (located[p]) continue;
-      const auto l = barycentric(x, point_of<Dim>(probe));
+      const auto l = barycentric<Dim>(x, point_of<Dim>(probe));
       if (!l) continue;
       located[p] = true;
       ProbeValues<Dim>& value = out[p];

@@ -1,5 +1,7 @@
 #include "solver/monitors/simplex_geometry.hpp"
 
+#include "solver/mesh/geometry.hpp"
+
 namespace slidewave::solver::monitors {
 
 namespace {
@@ -8,41 +10,23 @@ namespace {
 constexpr double kInsideTolerance = -1e-10;
 }  // namespace
 
-double signed_measure(const SimplexPoints<2>& x) {
-  return 0.5 * ((x[1][0] - x[0][0]) * (x[2][1] - x[0][1]) - (x[2][0] - x[0][0]) * (x[1][1] - x[0][1]));
-}
-
-double signed_measure(const SimplexPoints<3>& x) {
-  const double ax = x[1][0] - x[0][0], ay = x[1][1] - x[0][1], az = x[1][2] - x[0][2];
-  const double bx = x[2][0] - x[0][0], by = x[2][1] - x[0][1], bz = x[2][2] - x[0][2];
-  const double cx = x[3][0] - x[0][0], cy = x[3][1] - x[0][1], cz = x[3][2] - x[0][2];
-  return (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / 6.0;
-}
-
-std::optional<std::array<double, 3>> barycentric(const SimplexPoints<2>& x, const Vec<2>& q) {
-  const double area = signed_measure(x);
-  if (area == 0.0) return std::nullopt;
-  std::array<double, 3> l;
-  for (int a = 0; a < 3; ++a) {
-    SimplexPoints<2> y = x;
-    y[a] = q;  // sub-triangle opposite vertex a
-    l[a] = signed_measure(y) / area;
+// Coordinate a is the measure of the sub-simplex with q in place of vertex a over the
+// element's: the same signs as the element inside, one of them negative outside.
+template <int Dim>
+std::optional<std::array<double, Dim + 1>> barycentric(const SimplexPoints<Dim>& x, const Vec<Dim>& q) {
+  const double measure = simplex_measure<Dim>(x);
+  if (measure == 0.0) return std::nullopt;
+  std::array<double, Dim + 1> l;
+  for (std::size_t a = 0; a < l.size(); ++a) {
+    SimplexPoints<Dim> y = x;
+    y[a] = q;  // the sub-simplex opposite vertex a
+    l[a] = simplex_measure<Dim>(y) / measure;
     if (l[a] < kInsideTolerance) return std::nullopt;
   }
   return l;
 }
 
-std::optional<std::array<double, 4>> barycentric(const SimplexPoints<3>& x, const Vec<3>& q) {
-  const double volume = signed_measure(x);
-  if (volume == 0.0) return std::nullopt;
-  std::array<double, 4> l;
-  for (int a = 0; a < 4; ++a) {
-    SimplexPoints<3> y = x;
-    y[a] = q;  // sub-tetrahedron opposite vertex a
-    l[a] = signed_measure(y) / volume;
-    if (l[a] < kInsideTolerance) return std::nullopt;
-  }
-  return l;
-}
+template std::optional<std::array<double, 3>> barycentric<2>(const SimplexPoints<2>&, const Vec<2>&);
+template std::optional<std::array<double, 4>> barycentric<3>(const SimplexPoints<3>&, const Vec<3>&);
 
 }  // namespace slidewave::solver::monitors

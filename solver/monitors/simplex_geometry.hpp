@@ -104,12 +104,9 @@ inline std::optional<VerticalSpan<3>> vertical_span(const SimplexPoints<3>& x, c
 }
 
 // Barycentric coordinates of point q in the simplex, or nothing when q lies outside
-// (with a small tolerance so that a point on a shared facet is found in one of its elements).
-std::optional<std::array<double, 3>> barycentric(const SimplexPoints<2>& x, const Vec<2>& q);
-std::optional<std::array<double, 4>> barycentric(const SimplexPoints<3>& x, const Vec<3>& q);
-
-// Signed volume (area in 2D) of the simplex; positive for the usual orientation.
-double signed_measure(const SimplexPoints<2>& x);
-double signed_measure(const SimplexPoints<3>& x);
+// (with a small tolerance so that a point on a shared facet is found in one of its elements)
+// or the simplex is flat.
+template <int Dim>
+std::optional<std::array<double, Dim + 1>> barycentric(const SimplexPoints<Dim>& x, const Vec<Dim>& q);
 
 }  // namespace slidewave::solver::monitors

@@ -28,6 +28,7 @@
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "formats/msh_file.hpp"
+#include "formats/prep_manifest.hpp"
 #include "postproc/georef_reader.hpp"
 #include "postproc/run_setup.hpp"
 #include "solver/checkpoint/checkpoint.hpp"
@@ -564,6 +565,8 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   const fs::path run_dir = config.case_dir / "run";
   if (!fs::exists(msh_path))
     throw formats::InputError(problem(msh_path, "", "no initial mesh: run `slidewave prep " + config.case_file.filename().string() + "` first"));
+  // A build/ that prep made from other prep keys or inputs than the case's (exit 3).
+  if (auto problems = formats::check_prep_manifest(config); !problems.empty()) throw formats::InputError(std::move(problems));
 
   // Materials, parts and monitors (bad input is an error here, before any long work).
   solver::MaterialTable materials = solver::material_table_from_case(config);

@@ -6,6 +6,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/errors.hpp"
+#include "formats/prep_manifest.hpp"
 #include "postproc/csv_series.hpp"
 #include "postproc/maps.hpp"
 #include "postproc/netcdf_outputs.hpp"
@@ -101,7 +102,10 @@ std::vector<fs::path> run_post(const formats::CaseConfig& config, const PostOpti
   const Paths paths = paths_of(config);
   const auto overwrite = options.overwrite ? formats::Overwrite::allow : formats::Overwrite::forbid;
 
-  // Everything that can be wrong with the inputs is checked before the first file is written.
+  // Everything that can be wrong with the inputs is checked before the first file is written;
+  // first, whether build/ (its georeference, and the mesh run/ was computed on) is prep's
+  // output for the case as it is now.
+  if (auto stale = formats::check_prep_manifest(config); !stale.empty()) throw InputError(std::move(stale));
   std::optional<formats::Georef> georef;
   if (config.terrain || fs::exists(paths.georef)) georef = formats::read_georef(paths.georef);
   if (!fs::exists(paths.monitors))

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "formats/prep_manifest.hpp"
 #include "preproc/lab_mesh.hpp"
 #include "preproc/prep_report.hpp"
 #include "preproc/terrain_prep.hpp"
@@ -38,9 +39,12 @@ PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overw
   const auto out_dir = build_dir(config);
   PrepOutcome outcome{out_dir / "mesh.msh", out_dir / "prep_report.json", {}};
   const auto georef = out_dir / "georef.json";
-  formats::check_writable(config.geometry ? std::vector{outcome.mesh, outcome.report}
-                                          : std::vector{outcome.mesh, georef, outcome.report},
+  const auto manifest_path = formats::prep_manifest_path(config);
+  formats::check_writable(config.geometry ? std::vector{outcome.mesh, outcome.report, manifest_path}
+                                          : std::vector{outcome.mesh, georef, outcome.report, manifest_path},
                           overwrite);
+  // What build/ is made from, taken before meshing: the inputs as prep read them.
+  const auto manifest = formats::prep_manifest(config);
 
   nlohmann::ordered_json report;
   try {
@@ -55,6 +59,8 @@ PrepOutcome run_prep(const formats::CaseConfig& config, formats::Overwrite overw
     throw std::runtime_error("gmsh: " + gmsh_error);
   }
   formats::atomic_write_text(outcome.report, report.dump(2) + "\n", overwrite);
+  // Last: a build/ with a manifest is complete (run and post compare it with the case).
+  formats::write_prep_manifest(manifest, manifest_path, overwrite);
   // The time taken goes to the terminal only: the report must be the same for the same
   // inputs (DESIGN: deterministic outputs), so that a re-run can be compared byte for byte.
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

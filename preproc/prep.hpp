@@ -1,5 +1,6 @@
 // `slidewave prep`: the case's inputs -> build/mesh.msh, build/georef.json (real terrain),
-// build/prep_report.json, and a readable summary for the terminal.
+// build/prep_report.json, build/manifest.json (what it was made from: formats/prep_manifest.hpp),
+// and a readable summary for the terminal.
 #pragma once
 
 #include <filesystem>

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -19,6 +20,14 @@
 #include "formats/case_config.hpp"
 
 namespace slidewave::preproc::testing {
+
+// The bytes of a file ("" when it cannot be read).
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 struct SyntheticTerrain {
   static constexpr double x0 = 500000.0, y0 = 5000000.0;  // raster's lower-left corner

@@ -20,16 +20,10 @@ using slidewave::formats::Diagnostic;
 using slidewave::formats::InputError;
 using slidewave::formats::Overwrite;
 using namespace slidewave::preproc;
+using slidewave::preproc::testing::read_file;
 using slidewave::preproc::testing::SyntheticTerrain;
 
 namespace {
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 

@@ -21,11 +21,17 @@ here from those files; the references and accepted ranges are the paper's and Ta
                         lake (Table 1): 900-950 m a.s.l. (The eta_max map of post is given in
                         the note: its columns include the elements that join the water to the
                         terrain nodes above it, about one element higher on a steep flank.)
-  first overtopping     first snapshot with a water node over the dam's footprint above the
-                        crest (725 m) or downstream (west) of the whole footprint. Paper
-                        Sec. 4.7: about 12 s; accepted +-5 s. (Not the `dam_crown` gauge: 10 m
-                        from the dam it reads the elements joining the lake surface to the
-                        crest nodes, 720 m with the lake at rest at 700 m on the 60 m mesh.)
+  first overtopping     first snapshot with a water node above the crest (725 m) within half a
+                        mesh size of section B's line between the dam's ends (the paper's
+                        Fig. 20a: the water level at B, through the crown), over the dam's
+                        footprint, or downstream (west) of the whole footprint. Paper Sec. 4.7:
+                        about 12 s; accepted +-5 s. The note gives the first node over the
+                        footprint or past it: the footprint is a band 22.7 m wide, less than
+                        half a 60 m element, so a node is rarely inside it at a snapshot (demo:
+                        20.1 s against 14.0 s, with water going over the crest at B from 14 s).
+                        (Not the `dam_crown` gauge: 10 m from the dam it reads the elements
+                        joining the lake surface to the crest nodes, 720 m with the lake at
+                        rest at 700 m on the 60 m mesh.)
   peak discharge at B   max of section B's water discharge (positive westward, over the dam),
                         counted above the crest only (case.toml: min_level of B; below it the
                         line cuts the lake beside the arch's abutments). Table 1: about
@@ -163,18 +169,30 @@ def highest_north_of(snaps, origin, axis_line):
     return best
 
 
-def first_overtopping(snaps, origin, footprint, crest):
-    """First snapshot time with a water node over the dam's plan above the crest, or west of
-    the whole footprint (the valley downstream holds no water at t = 0)."""
+def first_overtopping(snaps, origin, footprint, crest, line=None, half_width=0.0):
+    """First snapshot time with water above the crest at the dam: a water node higher than the
+    crest within half_width (plan) of the straight section line `line` and between the dam's
+    ends along it (the paper's Fig. 20a: the water level at section B, through the crown), over
+    the dam's plan above the crest, or west of the whole footprint (the valley downstream holds
+    no water at t = 0). Without `line`, only the last two."""
     from matplotlib.path import Path
     ring = np.asarray(footprint, float)[:, :2] - np.asarray(origin, float)[:2]
     plan = Path(ring)
     west_of_dam = ring[:, 0].min()
+    if line is not None:
+        a, b = (np.asarray(p, float) - np.asarray(origin, float)[:2] for p in (line[0], line[-1]))
+        tangent = (b - a) / np.linalg.norm(b - a)
+        along = (ring - a) @ tangent  # the dam's ends, measured along the line
     for snap in snaps:
         xyz = snap["water_xyz"]
         if not len(xyz):
             continue
-        over = plan.contains_points(xyz[:, :2]) & (xyz[:, 2] > crest)
+        high = xyz[:, 2] > crest
+        over = plan.contains_points(xyz[:, :2]) & high
+        if line is not None:
+            r = xyz[:, :2] - a
+            s, off = r @ tangent, np.abs(tangent[0] * r[:, 1] - tangent[1] * r[:, 0])
+            over |= high & (off <= half_width) & (s >= along.min()) & (s <= along.max())
         if over.any() or (xyz[:, 0] < west_of_dam).any():
             return snap["time"]
     return None
@@ -198,15 +216,21 @@ def highest_at_dam(snaps, origin, footprint, margin):
 def overtopping_note(t, qb, snaps):
     """How the overtopped volume was measured and what it can be compared with: Q+ at B at every
     step of the run (not the snapshots), its net integral, the water the snapshots hold
-    downstream of the dam, and the mean discharge Table 1's volume needs in the run's time."""
+    downstream of the dam and what the lake upstream of it lost, and the mean discharge Table 1's
+    volume needs in the run's time."""
     if qb is None or len(t) < 2:
         return ""
     qb = np.nan_to_num(qb)
     net = float(np.trapz(qb, t))
     flowing = t[qb > 0.05 * qb.max()] if qb.max() > 0 else []
     spell = f", Q > 5 % of its peak from {flowing[0]:.3g} to {flowing[-1]:.3g} s" if len(flowing) else ""
+    lake = [snap["volume_water"] - snap["volume_water_downstream"] for snap in snaps]
+    # More water downstream than crossed B is made by the rebuilds (elements joining the few
+    # water nodes there to the terrain), and the volume correction takes it from the lake:
+    # what the lake lost shows it (demo to 36 s: 1.05e7 m3 lost, 1.17e6 over B).
     held = (f"; water downstream of the dam in the last snapshot {snaps[-1]['volume_water_downstream']:.3g} m3 "
-            "(what ran off the AOI's west edge has escaped)") if snaps else ""
+            f"(what ran off the AOI's west edge has escaped), the lake upstream of it {lake[-1] - lake[0]:+.3g} m3 "
+            "since the first snapshot") if snaps else ""
     return (f"Q+ at B at each of the {len(t) - 1} steps over 0-{t[-1]:.3g} s, net {net:.3g} m3{spell}{held}; "
             f"25e6 m3 in {t[-1]:.3g} s is a mean {25e6 / t[-1]:.2g} m3/s, above the peak row's upper bound "
             "(2e5): Table 1's volume is the whole event's (several minutes), the paper gives none for its 100 s")
@@ -492,12 +516,18 @@ def runup_row(run):
 
 
 def overtopping_row(run):
-    """First overtopping (Sec. 4.7) from the snapshots."""
-    overtop = first_overtopping(run.snaps, run.origin, run.dam, run.crest) if run.snaps else None
-    return vt.near("first overtopping of the crest (water over or past the dam)", overtop, 12, 5, "s",
+    """First overtopping (Sec. 4.7) from the snapshots: water above the crest at B between the
+    dam's ends, over the dam or past it; the note gives the first node over the dam or past it."""
+    line_b = next(s["line"] for s in run.case["sections"] if s["name"] == "B")
+    half_width = 0.5 * run.mesh_size
+    overtop = first_overtopping(run.snaps, run.origin, run.dam, run.crest, line_b, half_width) if run.snaps else None
+    over_plan = first_overtopping(run.snaps, run.origin, run.dam, run.crest) if run.snaps else None
+    plan_note = f"{over_plan:.3g} s" if over_plan is not None else "none"
+    return vt.near("first overtopping of the crest (water above it at B, over or past the dam)", overtop, 12, 5, "s",
                    "~12 (paper Fig. 20a)",
-                   f"snapshots every {run.case['output']['snapshot_interval']:g} s"
-                   if overtop is not None else "no water over or past the dam in the snapshots")
+                   f"snapshots every {run.case['output']['snapshot_interval']:g} s; water nodes within {half_width:g} m "
+                   f"of section B between the dam's ends; first water node over the dam's plan or past it: {plan_note}"
+                   if overtop is not None else "no water above the crest at B, over or past the dam in the snapshots")
 
 
 def peak_discharge_row(run):

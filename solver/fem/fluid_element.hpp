@@ -121,6 +121,41 @@ inline double stabilization_tau(double mu, double h, double rho, double dt) {
   return 1.0 / (8.0 * mu / (h * h) + rho / dt);
 }
 
+// The internal-force part of the momentum residual, r_a = -V sigma grad N_a.
+template <int Dim>
+void momentum_residual(const SimplexGeometry<Dim>& g, const Tensor<Dim>& L, double pressure, double mu, double* residual) {
+  const Tensor<Dim> s = deviatoric_stress<Dim>(L, mu);
+  for (int a = 0; a < Dim + 1; ++a)
+    for (int i = 0; i < Dim; ++i) {
+      double force = 0.0;
+      for (int j = 0; j < Dim; ++j) force += (s[i][j] - (i == j ? pressure : 0.0)) * g.gradient[a][j];
+      residual[a * Dim + i] = -g.volume * force;
+    }
+}
+
+// Entry (a, i; b, j) of the momentum element's V B^T c B, for a Dim + i <= b Dim + j (an
+// entry of its upper triangle): V (lambda_product + mu (grad N_a[j] grad N_b[i] + delta_ij
+// grad_dot)), lambda = bulk_tangent - 2 mu / 3, with the caller's lambda_product = (lambda
+// grad N_a[i]) grad N_b[j] and grad_dot = grad N_a . grad N_b (summed over d in order). The
+// products are taken in this order by both callers, the stored element (momentum_element)
+// and the assembly that computes K's entries as it gathers them (two_step_scheme.cpp,
+// momentum_strip), so that both give the same bits.
+template <int Dim>
+double momentum_entry(const SimplexGeometry<Dim>& g, double lambda_product, double mu, int a, int i, int b, int j,
+                      double grad_dot) {
+  return g.volume * (lambda_product + mu * (g.gradient[a][j] * g.gradient[b][i] + (i == j ? grad_dot : 0.0)));
+}
+
+template <int Dim>
+double gradient_dot(const SimplexGeometry<Dim>& g, int a, int b) {
+  double sum = 0.0;
+  for (int d = 0; d < Dim; ++d) sum += g.gradient[a][d] * g.gradient[b][d];
+  return sum;
+}
+
+// The momentum element's elastic-like moduli: lambda = kappa_t - 2 mu / 3 and mu (c above).
+inline double momentum_lambda(double mu, double bulk_tangent) { return bulk_tangent - 2.0 * mu / 3.0; }
+
 // Momentum element: packed upper triangle of V B^T c B (size m = (Dim+1) Dim) and the
 // internal-force part of the residual, r_a = -V sigma grad N_a.
 template <int Dim>
@@ -128,26 +163,17 @@ void momentum_element(const SimplexGeometry<Dim>& g, const Tensor<Dim>& L, doubl
                       double bulk_tangent, double* packed_stiffness, double* residual) {
   constexpr int n = Dim + 1;
   constexpr int m = n * Dim;
-  const double V = g.volume;
-  const double lambda = bulk_tangent - 2.0 * mu / 3.0;
+  const double lambda = momentum_lambda(mu, bulk_tangent);
   for (int r = 0; r < m; ++r) {
     const int a = r / Dim, i = r % Dim;
+    const double lambda_gradient = lambda * g.gradient[a][i];
     for (int c = r; c < m; ++c) {
       const int b = c / Dim, j = c % Dim;
-      double grad_dot = 0.0;
-      for (int d = 0; d < Dim; ++d) grad_dot += g.gradient[a][d] * g.gradient[b][d];
-      const double value = lambda * g.gradient[a][i] * g.gradient[b][j] +
-                           mu * (g.gradient[a][j] * g.gradient[b][i] + (i == j ? grad_dot : 0.0));
-      packed_stiffness[linalg::upper_index(m, r, c)] = V * value;
+      packed_stiffness[linalg::upper_index(m, r, c)] =
+          momentum_entry<Dim>(g, lambda_gradient * g.gradient[b][j], mu, a, i, b, j, gradient_dot<Dim>(g, a, b));
     }
   }
-  const Tensor<Dim> s = deviatoric_stress<Dim>(L, mu);
-  for (int a = 0; a < n; ++a)
-    for (int i = 0; i < Dim; ++i) {
-      double force = 0.0;
-      for (int j = 0; j < Dim; ++j) force += (s[i][j] - (i == j ? pressure : 0.0)) * g.gradient[a][j];
-      residual[a * Dim + i] = -V * force;
-    }
+  momentum_residual<Dim>(g, L, pressure, mu, residual);
 }
 
 struct PressureElementInput {

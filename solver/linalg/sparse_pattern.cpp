@@ -166,6 +166,20 @@ void AssemblyPattern<NPE>::build(int n_active_nodes, int block,
       }
     }
   }
+  // The offsets and the node lists' slots by slot, as the gathers read them (by element, each
+  // read of the gathers was a cache miss: bench/solver/README.md, session 9).
+  if (!c.element_slot.empty()) {
+    std::vector<std::uint16_t> by_slot(c.element_offsets.size());
+#pragma omp parallel for schedule(static)
+    for (int e = 0; e < n_elements; ++e)
+      std::copy_n(c.element_offsets.begin() + static_cast<std::ptrdiff_t>(e) * NPE * NPE, NPE * NPE,
+                  by_slot.begin() + static_cast<std::ptrdiff_t>(c.element_slot[static_cast<std::size_t>(e)]) * NPE * NPE);
+    c.element_offsets.swap(by_slot);
+  }
+  c.node_slots.resize(c.node_elements.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < c.node_elements.size(); ++k)
+    c.node_slots[k] = c.element_slot.empty() ? c.node_elements[k] : c.element_slot[static_cast<std::size_t>(c.node_elements[k])];
   connectivity_ = std::move(connectivity);
   size_rows(block);
 }
@@ -229,6 +243,29 @@ int AssemblyPattern<NPE>::position(int node_a, int i, int node_b, int j) const {
   return row_start_[node_a] + i * row_length_[node_a] + static_cast<int>(it - begin) * block_ + j;
 }
 
+// Rows in chunks taken on demand: a range of elements (sorted storage) touches the nodes of
+// one region of the mesh, which a static split by node number gives mostly to one thread
+// (measured in bench/solver/README.md, session 8). Each row is summed alone: the split
+// does not change the values.
+template <int NPE>
+int AssemblyPattern<NPE>::gather_chunk() const {
+  return std::max(64, n_nodes_ / (16 * std::max(1, omp_get_max_threads())));
+}
+
+template <int NPE>
+void AssemblyPattern<NPE>::sum_over_elements(const std::vector<double>& per_slot, Vector& per_node) const {
+  per_node.resize(n_nodes_);
+  if (!connectivity_) return;
+  const auto& c = *connectivity_;
+#pragma omp parallel for schedule(static)
+  for (int a = 0; a < n_nodes_; ++a) {
+    double sum = 0.0;
+    for (int k = c.node_element_start[a]; k < c.node_element_start[a + 1]; ++k)
+      sum += per_slot[static_cast<std::size_t>(c.node_slots[static_cast<std::size_t>(k)])];
+    per_node[a] = sum;
+  }
+}
+
 // Row by row: the rows of node a sum, for each element of a in element order, the
 // element's entries of a's rows. Every entry gets its terms in element order, as a serial
 // scatter over the elements would add them, so the values are bitwise those of one thread.
@@ -280,12 +317,8 @@ void AssemblyPattern<NPE>::gather(const double* element_values, int first, int l
   const auto& node_element_start = connectivity_->node_element_start;
   const auto& node_local = connectivity_->node_local;
   const auto& element_offsets = connectivity_->element_offsets;
-  const std::int32_t* slots = sorted_storage() ? connectivity_->element_slot.data() : nullptr;
-  // Rows in chunks taken on demand: a range of elements (sorted storage) touches the nodes of
-  // one region of the mesh, which a static split by node number gives mostly to one thread
-  // (measured in bench/solver/README.md, session 8). Each row is summed alone: the split
-  // does not change the values.
-  const int chunk = std::max(64, n_nodes_ / (16 * std::max(1, omp_get_max_threads())));
+  const auto& node_slots = connectivity_->node_slots;
+  const int chunk = gather_chunk();
 #pragma omp parallel for schedule(dynamic, chunk)
   for (int a = 0; a < n_nodes_; ++a) {
     const int first_row = row_start_[a];
@@ -295,10 +328,10 @@ void AssemblyPattern<NPE>::gather(const double* element_values, int first, int l
     const auto list_end = node_elements.begin() + node_element_start[a + 1];
     for (auto it = std::lower_bound(list_begin, list_end, first); it != list_end && *it < last; ++it) {
       const auto k = static_cast<std::size_t>(it - node_elements.begin());
-      const int e = *it;
+      const int s = node_slots[k];
       const int la = node_local[k];
-      const double* ke = element_values + static_cast<std::size_t>((slots ? slots[e] : e) - first) * packed;
-      const std::uint16_t* offsets = element_offsets.data() + (static_cast<std::size_t>(e) * NPE + la) * NPE;
+      const double* ke = element_values + static_cast<std::size_t>(s - first) * packed;
+      const std::uint16_t* offsets = element_offsets.data() + (static_cast<std::size_t>(s) * NPE + la) * NPE;
       for (int i = 0; i < block; ++i) {
         const int r = la * block + i;
         double* row = values + first_row + i * row_length;
@@ -326,14 +359,12 @@ void AssemblyPattern<NPE>::scatter(const std::vector<double>& element_values, Ve
   vector.resize(rows());
   if (!connectivity_) return;
   const auto& c = *connectivity_;
-  const std::int32_t* slots = sorted_storage() ? c.element_slot.data() : nullptr;
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n_nodes_; ++a)
     for (int i = 0; i < block_; ++i) {
       double sum = 0.0;
       for (int k = c.node_element_start[a]; k < c.node_element_start[a + 1]; ++k) {
-        const int e = c.node_elements[k];
-        sum += element_values[static_cast<std::size_t>(slots ? slots[e] : e) * m + c.node_local[k] * block_ + i];
+        sum += element_values[static_cast<std::size_t>(c.node_slots[k]) * m + c.node_local[k] * block_ + i];
       }
       vector[a * block_ + i] = sum;
     }

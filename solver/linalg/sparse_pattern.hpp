@@ -17,7 +17,9 @@
 
 #include <array>
 #include <cstdint>
+#include <algorithm>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace slidewave::solver::linalg {
@@ -71,6 +73,21 @@ class AssemblyPattern {
   // `vector` is resized to rows().
   void scatter(const std::vector<double>& element_values, Vector& vector) const;
 
+  // The gather of a matrix whose element values are computed as it goes instead of stored,
+  // for block == Block: strip(s, la, out) writes the Block rows of the matrix of the element
+  // in slot s (slot(), element_at()) that belong to its local node la, out[i * NodesPerElement * Block + lb * Block + j] (row i of
+  // the node, column j of local node lb), both triangles. Every entry sums its elements' terms
+  // in element order, as scatter() does: with the values scatter() would read, bitwise its
+  // result. Why: K's element matrices are 78 doubles per tetrahedron, read back four times
+  // by the gather, which waited on memory for them (bench/solver/README.md, session 9); the
+  // values they come from are 16 (the geometry and two moduli).
+  template <int Block, typename Strip>
+  void gather_strips(SparseMatrix& matrix, const Strip& strip) const;
+
+  // Each node's sum of the values of its elements, in element order (per_slot: element e's
+  // value at slot(e)): what a serial loop over the elements adding to their nodes gives, bitwise.
+  void sum_over_elements(const std::vector<double>& per_slot, Vector& per_node) const;
+
   // Where the values of element e are stored (the scatters read them there): with a storage
   // range R > 0 at build(), the elements of each range [kR, (k+1)R) (in element order) take
   // the slots of that range sorted by their smallest node, so that the gather, which runs
@@ -106,15 +123,19 @@ class AssemblyPattern {
     std::vector<std::int32_t> neighbours;
     // For element e and local pair (a, b): index of node b among node a's neighbours (the
     // same for all components, since a node's rows share one pattern).
-    std::vector<std::uint16_t> element_offsets;  // element_count x NodesPerElement^2
+    std::vector<std::uint16_t> element_offsets;  // element_count x NodesPerElement^2, by slot
     // Node -> (element, local index of the node in it), in element order: the gather lists.
     std::vector<int> node_element_start;
     std::vector<std::int32_t> node_elements;
     std::vector<std::uint8_t> node_local;
+    // The slot of each element of those lists: what the gathers read is by slot, near the
+    // node's other elements (by element it was a cache miss each: session 9).
+    std::vector<std::int32_t> node_slots;
     // slot() and element_at(); empty: the identity.
     std::vector<std::int32_t> element_slot, slot_element;
     int storage_range = 0;
   };
+  int gather_chunk() const;
   bool sorted_storage() const { return connectivity_ && !connectivity_->element_slot.empty(); }
   void size_rows(int block);
 
@@ -125,5 +146,35 @@ class AssemblyPattern {
   std::vector<int> row_length_;      // entries per row of node a (same for its `block` rows)
   std::shared_ptr<const Connectivity> connectivity_;
 };
+
+template <int NPE>
+template <int Block, typename Strip>
+void AssemblyPattern<NPE>::gather_strips(SparseMatrix& matrix, const Strip& strip) const {
+  if (!connectivity_) return;
+  if (Block != block_) throw std::logic_error("AssemblyPattern::gather_strips: block size of another pattern");
+  double* values = matrix.valuePtr();
+  const auto& c = *connectivity_;
+  const int chunk = gather_chunk();
+#pragma omp parallel for schedule(dynamic, chunk)
+  for (int a = 0; a < n_nodes_; ++a) {
+    const int first_row = row_start_[a];
+    const int row_length = row_length_[a];
+    std::fill(values + first_row, values + first_row + row_length * Block, 0.0);
+    double out[Block * NPE * Block];
+    for (int k = c.node_element_start[a]; k < c.node_element_start[a + 1]; ++k) {
+      const int s = c.node_slots[static_cast<std::size_t>(k)];
+      const int la = c.node_local[static_cast<std::size_t>(k)];
+      strip(s, la, out);
+      const std::uint16_t* offsets = c.element_offsets.data() + (static_cast<std::size_t>(s) * NPE + la) * NPE;
+      for (int i = 0; i < Block; ++i) {
+        double* row = values + first_row + i * row_length;
+        for (int lb = 0; lb < NPE; ++lb) {
+          double* entries = row + offsets[lb] * Block;
+          for (int j = 0; j < Block; ++j) entries[j] += out[(i * NPE + lb) * Block + j];
+        }
+      }
+    }
+  }
+}
 
 }  // namespace slidewave::solver::linalg

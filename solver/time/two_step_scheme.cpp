@@ -71,12 +71,22 @@ struct TwoStepScheme<Dim>::Workspace {
   std::unique_ptr<linalg::LinearSolver> momentum_solver, pressure_solver;
   bool momentum_analyzed = false, pressure_analyzed = false;
 
-  std::vector<double> element_K, element_R, element_mass, element_H, element_F;
+  // By slot (AssemblyPattern::slot), in the order the element loops and the gathers run.
+  std::vector<double> element_R, element_mass, element_H, element_F;
   std::vector<double> element_tau, element_volume;
-  std::vector<fem::Tensor<Dim>> element_L;
+  // By slot (AssemblyPattern::slot): each element's geometry and the moduli of its momentum
+  // matrix, from which the gather computes K's entries (momentum_strip; K's element matrices
+  // are not stored). geometry_ok: compute_geometry succeeded (the geometry is zero if not).
+  std::vector<fem::SimplexGeometry<Dim>> element_geometry;
+  std::vector<std::array<double, 2>> element_moduli;  // lambda, mu (fem::momentum_entry)
+  std::vector<std::uint8_t> geometry_ok, element_projected;  // projected: has a constrained node
+  // element_geometry is that of the present positions: the pressure assembly computed it and
+  // no position moved since (update_positions clears it), so the next momentum assembly, on
+  // the same positions, reads it instead of computing it again.
+  bool geometry_current = false;
+  std::vector<Vec<Dim>> node_velocity;      // continuity_velocity of the iterate (assemble_pressure)
   std::vector<Vec<Dim>> node_acceleration;  // continuity_acceleration of the iterate (assemble_pressure)
-  linalg::Vector R, dv, F, p;
-  std::vector<std::uint8_t> element_ok;
+  linalg::Vector R, dv, F, p, node_mass;
   std::vector<std::uint8_t> excluded;                // flat sliver left out of the assembly (settings)
   // element_viscosity_ holds this step's previous Picard iterate (relaxation, materials/).
   bool viscosity_from_this_step = false;
@@ -223,14 +233,6 @@ static void close_wall_gaps(const ParticleMesh<Dim>& mesh, Workspace& w) {
   }
 }
 
-// Elements per range of the momentum assembly (assemble_momentum): an eighth of the mesh,
-// at least 16384 elements (10 MB of 3D element matrices), so that small meshes keep one
-// range (one parallel region and one gather) and large ones store an eighth.
-static int momentum_element_range(int element_count) {
-  constexpr int ranges = 8, min_range = 16384;
-  return std::max(min_range, (element_count + ranges - 1) / ranges);
-}
-
 template <typename T>
 static void free_vector(std::vector<T>& v) {
   std::vector<T>().swap(v);
@@ -242,11 +244,15 @@ static void free_vector(std::vector<T>& v) {
 template <int Dim>
 void TwoStepScheme<Dim>::release_mesh_storage() {
   auto& w = *work_;
-  for (auto* v : {&w.element_K, &w.element_R, &w.element_mass, &w.element_H, &w.element_F, &w.element_tau, &w.element_volume})
+  for (auto* v : {&w.element_R, &w.element_mass, &w.element_H, &w.element_F, &w.element_tau, &w.element_volume})
     free_vector(*v);
-  free_vector(w.element_L);
+  free_vector(w.element_geometry);
+  free_vector(w.element_moduli);
+  free_vector(w.geometry_ok);
+  free_vector(w.element_projected);
+  w.geometry_current = false;
+  free_vector(w.node_velocity);
   free_vector(w.node_acceleration);
-  free_vector(w.element_ok);
   free_vector(w.excluded);
   free_vector(w.local);
   free_vector(w.on_basal);
@@ -319,8 +325,8 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   close_wall_gaps(mesh, w);
 
   const int n_active = static_cast<int>(w.active_nodes.size());
-  // Element values stored by node (AssemblyPattern::slot), within the ranges of the momentum assembly.
-  w.pressure_pattern.build(n_active, 1, w.local, momentum_element_range(static_cast<int>(ne)));
+  // Element values stored by node (AssemblyPattern::slot: sorted by smallest node).
+  w.pressure_pattern.build(n_active, 1, w.local, static_cast<int>(std::max<std::size_t>(ne, 1)));
   w.momentum_pattern.build(w.pressure_pattern, Dim);  // the same connectivity, Dim unknowns per node
   w.K = w.momentum_pattern.make_matrix();
   w.H = w.pressure_pattern.make_matrix();
@@ -333,18 +339,21 @@ void TwoStepScheme<Dim>::set_mesh(ParticleMesh<Dim>& mesh) {
   w.momentum_analyzed = w.pressure_analyzed = false;
   w.viscosity_from_this_step = false;
 
-  w.element_K.assign(std::min<std::size_t>(ne, momentum_element_range(static_cast<int>(ne))) * linalg::upper_size(Workspace::m), 0.0);
   w.element_R.assign(ne * Workspace::m, 0.0);
   w.element_mass.assign(ne, 0.0);
   w.element_H.assign(ne * linalg::upper_size(Workspace::npe), 0.0);
   w.element_F.assign(ne * Workspace::npe, 0.0);
   w.element_tau.assign(ne, 0.0);
   w.element_volume.assign(ne, 0.0);
-  w.element_L.assign(ne, fem::Tensor<Dim>{});
-  w.element_ok.assign(ne, 1);
+  w.element_geometry.assign(ne, fem::SimplexGeometry<Dim>{});
+  w.element_moduli.assign(ne, std::array<double, 2>{});
+  w.geometry_ok.assign(ne, 0);
+  w.element_projected.assign(ne, 0);
+  w.geometry_current = false;
   mark_excluded_slivers(mesh);
   element_viscosity_.assign(ne, 0.0);
   nodal_mass_.assign(n, 0.0);
+  w.node_velocity.assign(n, Vec<Dim>{});
   w.node_acceleration.assign(n, Vec<Dim>{});
 }
 
@@ -391,43 +400,107 @@ static fem::Tensor<Dim> projector(Constraint c, const Vec<Dim>& normal) {
   return P;
 }
 
-// Constrained nodes of an element: K_ab <- P_a K_ab P_b, R_a <- P_a R_a (header).
+// Constrained nodes of an element: K_ab <- P_a K_ab P_b, R_a <- P_a R_a (header), on every
+// block of an element that has one (momentum_strip), on none of the others.
 template <int Dim>
-static void project_constraints(const std::array<std::int32_t, Dim + 1>& element, const std::vector<Constraint>& constraint,
-                                const std::vector<Vec<Dim>>& normal, double* Ke, double* Re) {
-  constexpr int npe = Dim + 1;
-  constexpr int m = npe * Dim;
-  bool any_constrained = false;
-  for (int a = 0; a < npe; ++a)
-    any_constrained = any_constrained || constraint[static_cast<std::size_t>(element[a])] != Constraint::free;
-  if (!any_constrained) return;
-  std::array<fem::Tensor<Dim>, npe> P;
-  for (int a = 0; a < npe; ++a) {
+static bool has_constrained_node(const std::array<std::int32_t, Dim + 1>& element, const std::vector<Constraint>& constraint) {
+  return std::any_of(element.begin(), element.end(),
+                     [&](std::int32_t node) { return constraint[static_cast<std::size_t>(node)] != Constraint::free; });
+}
+
+template <int Dim>
+static void project_residual(const std::array<std::int32_t, Dim + 1>& element, const std::vector<Constraint>& constraint,
+                             const std::vector<Vec<Dim>>& normal, double* Re) {
+  for (int a = 0; a < Dim + 1; ++a) {
     const auto node = static_cast<std::size_t>(element[a]);
-    P[a] = projector<Dim>(constraint[node], normal[node]);
-  }
-  double full[m][m];
-  for (int r = 0; r < m; ++r)
-    for (int c = r; c < m; ++c) full[r][c] = full[c][r] = Ke[linalg::upper_index(m, r, c)];
-  double projected[m][m];
-  for (int a = 0; a < npe; ++a)
-    for (int b = 0; b < npe; ++b)
-      for (int i = 0; i < Dim; ++i)
-        for (int j = 0; j < Dim; ++j) {
-          double sum = 0.0;
-          for (int k = 0; k < Dim; ++k)
-            for (int l = 0; l < Dim; ++l) sum += P[a][i][k] * full[a * Dim + k][b * Dim + l] * P[b][l][j];
-          projected[a * Dim + i][b * Dim + j] = sum;
-        }
-  for (int r = 0; r < m; ++r)
-    for (int c = r; c < m; ++c) Ke[linalg::upper_index(m, r, c)] = projected[r][c];
-  for (int a = 0; a < npe; ++a) {
+    const auto P = projector<Dim>(constraint[node], normal[node]);
     Vec<Dim> ra;
     for (int i = 0; i < Dim; ++i) {
       ra[i] = 0.0;
-      for (int k = 0; k < Dim; ++k) ra[i] += P[a][i][k] * Re[a * Dim + k];
+      for (int k = 0; k < Dim; ++k) ra[i] += P[i][k] * Re[a * Dim + k];
     }
     for (int i = 0; i < Dim; ++i) Re[a * Dim + i] = ra[i];
+  }
+}
+
+// P_a of one node (projector) and which of its forms it has: the projection of a block
+// with an identity or a zero side has fewer terms (momentum_strip).
+template <int Dim>
+struct NodeProjector {
+  enum class Kind : std::uint8_t { identity, zero, general } kind = Kind::identity;
+  fem::Tensor<Dim> P{};
+};
+
+template <int Dim>
+static NodeProjector<Dim> node_projector(Constraint c, const Vec<Dim>& normal) {
+  using Kind = typename NodeProjector<Dim>::Kind;
+  const Kind kind = c == Constraint::free                                 ? Kind::identity
+                    : c == Constraint::normal || c == Constraint::contact ? Kind::general
+                                                                          : Kind::zero;
+  return NodeProjector<Dim>{kind, projector<Dim>(c, normal)};
+}
+
+// (P_a F P_b)_ij = sum_k sum_l P_a[i][k] F(k, l) P_b[l][j], summed in this order as
+// project_constraints did (main before session 9). The terms an identity or zero side makes
+// zero are left out: every sum of the gather starts from +0 and never is -0 (exact
+// cancellation rounds to +0), so adding a zero term changes no bit.
+template <int Dim, typename Block>
+static double projected_entry(const NodeProjector<Dim>& pa, int i, const NodeProjector<Dim>& pb, int j, const Block& F) {
+  using Kind = typename NodeProjector<Dim>::Kind;
+  if (pa.kind == Kind::zero || pb.kind == Kind::zero) return 0.0;
+  if (pa.kind == Kind::identity && pb.kind == Kind::identity) return F(i, j);
+  double sum = 0.0;
+  if (pa.kind == Kind::identity) {
+    for (int l = 0; l < Dim; ++l) sum += F(i, l) * pb.P[l][j];
+  } else if (pb.kind == Kind::identity) {
+    for (int k = 0; k < Dim; ++k) sum += pa.P[i][k] * F(k, j);
+  } else {
+    for (int k = 0; k < Dim; ++k)
+      for (int l = 0; l < Dim; ++l) sum += pa.P[i][k] * F(k, l) * pb.P[l][j];
+  }
+  return sum;
+}
+
+// The rows of local node la of an element's momentum matrix (AssemblyPattern::gather_strips),
+// computed from its geometry and moduli as the gather goes: out[(i (Dim+1) + b) Dim + j] =
+// K(la, i; b, j). Each entry is the one of the upper triangle that the stored element matrix
+// held (fem::momentum_element; below the diagonal its mirror, with the products in that
+// entry's order), and for an element with a constrained node (P: its nodes' projectors) its
+// projection P_a K_ab P_b: bitwise the gather of the stored, projected element matrices.
+template <int Dim>
+static void momentum_strip(const fem::SimplexGeometry<Dim>& g, const std::array<double, 2>& moduli,
+                           const std::array<NodeProjector<Dim>, Dim + 1>* P, int la, double* out) {
+  constexpr int npe = Dim + 1;
+  const double lambda = moduli[0], mu = moduli[1];
+  const auto& G = g.gradient;
+  std::array<Vec<Dim>, npe> lambda_gradient;
+  for (int a = 0; a < npe; ++a)
+    for (int d = 0; d < Dim; ++d) lambda_gradient[a][d] = lambda * G[a][d];
+  for (int b = 0; b < npe; ++b) {
+    const double grad_dot = fem::gradient_dot<Dim>(g, la, b);
+    double* block = out + b * Dim;  // row i at block + i npe Dim
+    for (int i = 0; i < Dim; ++i)
+      for (int j = 0; j < Dim; ++j) {
+        // (la, i; b, j) or its mirror (b, j; la, i) is the upper-triangle entry; the mu
+        // part's product commutes, the lambda part is taken in the upper entry's order.
+        const bool upper = b > la || (b == la && j >= i);
+        const double lambda_product = upper ? lambda_gradient[la][i] * G[b][j] : lambda_gradient[b][j] * G[la][i];
+        block[i * npe * Dim + j] = fem::momentum_entry<Dim>(g, lambda_product, mu, la, i, b, j, grad_dot);
+      }
+  }
+  if (!P) return;
+  const auto& projector = *P;
+  for (int b = 0; b < npe; ++b) {
+    double* block = out + b * Dim;
+    double F[Dim][Dim];  // F[k][l] = K(la, k; b, l), unprojected
+    for (int k = 0; k < Dim; ++k)
+      for (int l = 0; l < Dim; ++l) F[k][l] = block[k * npe * Dim + l];
+    const auto forward = [&](int k, int l) { return F[k][l]; };   // the block (la, b)
+    const auto mirrored = [&](int k, int l) { return F[l][k]; };  // the block (b, la)
+    for (int i = 0; i < Dim; ++i)
+      for (int j = 0; j < Dim; ++j)
+        block[i * npe * Dim + j] = la * Dim + i <= b * Dim + j ? projected_entry<Dim>(projector[la], i, projector[b], j, forward)
+                                                              : projected_entry<Dim>(projector[b], j, projector[la], i, mirrored);
   }
 }
 
@@ -469,102 +542,109 @@ bool TwoStepScheme<Dim>::assemble_momentum(const ParticleMesh<Dim>& mesh, double
   const auto& nodes = mesh.nodes;
   constexpr int npe = Workspace::npe;
   constexpr int m = Workspace::m;
-  constexpr int packed = linalg::upper_size(m);
   const int ne = static_cast<int>(mesh.elements.size());
   const double theta = settings_.theta;
+  const bool geometry_current = w.geometry_current;
   bool all_ok = true;
 
-  // element_K holds the element matrices of one range of elements at a time
-  // (momentum_element_range), gathered into K range after range in element order: K is
-  // bitwise that of one pass over all elements (sparse_pattern.hpp), and the storage, 78
-  // doubles per tetrahedron (3.3 kB per node in 3D: a third of the step's peak memory), is
-  // an eighth of it on large meshes.
-  const int range = momentum_element_range(ne);
   // The pore fluid's pressure over each element of a submerged permeable slide, from the
   // pressures of the previous solve (those of the yield stress below).
   if (has_pore_fluid(materials_)) pore_pressures<Dim>(mesh, materials_, settings_.gravity, w.pore_work, w.pore_pressure);
-  for (int first = 0; first == 0 || first < ne; first += range) {
-    const int last = std::min(ne, first + range);
 #pragma omp parallel for schedule(static) reduction(&& : all_ok)
-    for (int s = first; s < last; ++s) {  // in storage order (AssemblyPattern::slot)
-      const int e = w.momentum_pattern.element_at(s);
-      const auto& element = mesh.elements.nodes[e];
-      std::array<Vec<Dim>, npe> x, v;
-      std::array<double, npe> p;
-      for (int a = 0; a < npe; ++a) {
-        const auto node = static_cast<std::size_t>(element[a]);
-        x[a] = nodes.x[node];
-        v[a] = nodes.v[node];
-        p[a] = nodes.p[node];
-      }
-      fem::SimplexGeometry<Dim> g;
-      double* Ke = w.element_K.data() + static_cast<std::size_t>(s - first) * packed;
-      double* Re = w.element_R.data() + static_cast<std::size_t>(s) * m;
-      const bool excluded = w.excluded[e] != 0;
-      if (excluded || !fem::compute_geometry<Dim>(x, g)) {
-        w.element_ok[e] = excluded ? 1 : 0;
-        all_ok = all_ok && excluded;
-        std::fill(Ke, Ke + packed, 0.0);
-        std::fill(Re, Re + m, 0.0);
-        w.element_mass[e] = 0.0;
-        if (!excluded) continue;
-        sliver_pressure_force<Dim>(x, p, Re);
-        // Its lumped mass with the signed volume: the weight that its share of a hydrostatic
-        // pressure's force balances (see sliver_pressure_force); a rounding of the node's mass.
-        const double density = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])].density;
-        w.element_mass[e] = density * fem::signed_volume<Dim>(x) / npe;
-        project_constraints<Dim>(element, w.constraint, w.constraint_normal, Ke, Re);
-        continue;
-      }
-      w.element_ok[e] = 1;
-      const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
-      const auto L = fem::velocity_gradient<Dim>(g, v);
-      double p_mean = 0.0;
-      for (double value : p) p_mean += value / npe;
-      ViscosityContext context;
-      context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
-      context.on_basal_boundary = w.on_basal[e] != 0;
-      // The failure surface is a plane of weakness in the element, not a weak element
-      // (materials/material.hpp): its strength acts on the shear resolved on that plane.
-      if (context.on_basal_boundary && w.basal_normal[e] != Vec<Dim>{})
-        context.basal_shear_rate = plane_shear_rate<Dim>(L, w.basal_normal[e]);
-      context.pressure = context.on_basal_boundary ? basal_yield_pressure(p) : yield_pressure(materials_, p);
-      // A submerged permeable slide: friction on the effective pressure (materials/pore_pressure.hpp).
-      if (material.pore_fluid >= 0) context.pressure = std::max(0.0, context.pressure - w.pore_pressure[e]);
-      // Picard on mu_bar (strain rate of this iterate, pressure of the previous solve),
-      // optionally under-relaxed in log space, and frozen after the table's
-      // viscosity_update_iterations (materials/material.hpp).
-      double mu = element_viscosity_[e];
-      if (w.viscosity_updates < materials_.viscosity_update_iterations) {
-        mu = apparent_viscosity(material, context);
-        if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
-        element_viscosity_[e] = mu;
-      }
-      const double k = settings_.bulk_tangent_wavenumber / g.size;
-      const double tau = fem::stabilization_tau(stabilization_viscosity(materials_, material, mu), g.size, material.density, dt);
-      const double compressibility = (1.0 + tau * material.density / dt) / (material.bulk_modulus * theta * dt);
-      const double bulk_tangent = 1.0 / (compressibility + tau * k * k);
-      fem::momentum_element<Dim>(g, L, p_mean, mu, bulk_tangent, Ke, Re);
-      w.element_mass[e] = material.density * g.volume / npe;
-
-      project_constraints<Dim>(element, w.constraint, w.constraint_normal, Ke, Re);
+  for (int s = 0; s < ne; ++s) {  // in storage order (AssemblyPattern::slot)
+    const int e = w.momentum_pattern.element_at(s);
+    const auto& element = mesh.elements.nodes[e];
+    std::array<Vec<Dim>, npe> x, v;
+    std::array<double, npe> p;
+    for (int a = 0; a < npe; ++a) {
+      const auto node = static_cast<std::size_t>(element[a]);
+      x[a] = nodes.x[node];
+      v[a] = nodes.v[node];
+      p[a] = nodes.p[node];
     }
-    w.momentum_pattern.scatter(w.element_K.data(), first, last, w.K);
+    fem::SimplexGeometry<Dim>& g = w.element_geometry[s];
+    double* Re = w.element_R.data() + static_cast<std::size_t>(s) * m;
+    const bool excluded = w.excluded[e] != 0;
+    w.element_projected[s] = has_constrained_node<Dim>(element, w.constraint) ? 1 : 0;
+    if (!geometry_current) {
+      w.geometry_ok[s] = !excluded && fem::compute_geometry<Dim>(x, g) ? 1 : 0;
+      if (!w.geometry_ok[s]) g = fem::SimplexGeometry<Dim>{};  // K's entries of the element: zero
+    }
+    if (!w.geometry_ok[s]) {
+      all_ok = all_ok && excluded;
+      w.element_moduli[s] = {0.0, 0.0};
+      std::fill(Re, Re + m, 0.0);
+      w.element_mass[s] = 0.0;
+      if (!excluded) continue;
+      sliver_pressure_force<Dim>(x, p, Re);
+      // Its lumped mass with the signed volume: the weight that its share of a hydrostatic
+      // pressure's force balances (see sliver_pressure_force); a rounding of the node's mass.
+      const double density = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])].density;
+      w.element_mass[s] = density * fem::signed_volume<Dim>(x) / npe;
+      if (w.element_projected[s]) project_residual<Dim>(element, w.constraint, w.constraint_normal, Re);
+      continue;
+    }
+    const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
+    const auto L = fem::velocity_gradient<Dim>(g, v);
+    double p_mean = 0.0;
+    for (double value : p) p_mean += value / npe;
+    ViscosityContext context;
+    context.equivalent_strain_rate = fem::equivalent_strain_rate<Dim>(L);
+    context.on_basal_boundary = w.on_basal[e] != 0;
+    // The failure surface is a plane of weakness in the element, not a weak element
+    // (materials/material.hpp): its strength acts on the shear resolved on that plane.
+    if (context.on_basal_boundary && w.basal_normal[e] != Vec<Dim>{})
+      context.basal_shear_rate = plane_shear_rate<Dim>(L, w.basal_normal[e]);
+    context.pressure = context.on_basal_boundary ? basal_yield_pressure(p) : yield_pressure(materials_, p);
+    // A submerged permeable slide: friction on the effective pressure (materials/pore_pressure.hpp).
+    if (material.pore_fluid >= 0) context.pressure = std::max(0.0, context.pressure - w.pore_pressure[e]);
+    // Picard on mu_bar (strain rate of this iterate, pressure of the previous solve),
+    // optionally under-relaxed in log space, and frozen after the table's
+    // viscosity_update_iterations (materials/material.hpp).
+    double mu = element_viscosity_[e];
+    if (w.viscosity_updates < materials_.viscosity_update_iterations) {
+      mu = apparent_viscosity(material, context);
+      if (w.viscosity_from_this_step) mu = relaxed_viscosity(materials_, element_viscosity_[e], mu);
+      element_viscosity_[e] = mu;
+    }
+    const double k = settings_.bulk_tangent_wavenumber / g.size;
+    const double tau = fem::stabilization_tau(stabilization_viscosity(materials_, material, mu), g.size, material.density, dt);
+    const double compressibility = (1.0 + tau * material.density / dt) / (material.bulk_modulus * theta * dt);
+    const double bulk_tangent = 1.0 / (compressibility + tau * k * k);
+    w.element_moduli[s] = {fem::momentum_lambda(mu, bulk_tangent), mu};
+    fem::momentum_residual<Dim>(g, L, p_mean, mu, Re);
+    w.element_mass[s] = material.density * g.volume / npe;
+    if (w.element_projected[s]) project_residual<Dim>(element, w.constraint, w.constraint_normal, Re);
   }
+
+  // K's entries from the elements' geometry and moduli, each row's sums in element order
+  // (sparse_pattern.hpp): bitwise the gather of the stored element matrices, without their
+  // 78 doubles per tetrahedron written and read back four times.
+  w.momentum_pattern.template gather_strips<Dim>(w.K, [&](int s, int la, double* out) {
+    if (!w.element_projected[s]) return momentum_strip<Dim>(w.element_geometry[s], w.element_moduli[s], nullptr, la, out);
+    std::array<NodeProjector<Dim>, npe> P;
+    const auto& element = mesh.elements.nodes[w.momentum_pattern.element_at(s)];
+    for (int a = 0; a < npe; ++a) {
+      const auto node = static_cast<std::size_t>(element[a]);
+      P[a] = node_projector<Dim>(w.constraint[node], w.constraint_normal[node]);
+    }
+    momentum_strip<Dim>(w.element_geometry[s], w.element_moduli[s], &P, la, out);
+  });
 
   w.viscosity_from_this_step = true;
   ++w.viscosity_updates;
-  // Deterministic scatter (element order, sparse_pattern.hpp), then the nodal lumped-mass terms.
+  // Deterministic scatter and nodal masses (element order, sparse_pattern.hpp), then the
+  // nodal lumped-mass terms.
   w.momentum_pattern.scatter(w.element_R, w.R);
+  w.momentum_pattern.sum_over_elements(w.element_mass, w.node_mass);
   const int n_active = static_cast<int>(w.active_nodes.size());
   std::fill(nodal_mass_.begin(), nodal_mass_.end(), 0.0);
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < npe; ++a) nodal_mass_[static_cast<std::size_t>(mesh.elements.nodes[e][a])] += w.element_mass[e];
   double* values = w.K.valuePtr();
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < n_active; ++k) {
     const auto node = static_cast<std::size_t>(w.active_nodes[k]);
-    const double mass = nodal_mass_[node];
+    const double mass = w.node_mass[k];
+    nodal_mass_[node] = mass;
     const auto P = projector<Dim>(w.constraint[node], w.constraint_normal[node]);
     Vec<Dim> inertia_and_weight;
     for (int i = 0; i < Dim; ++i) {
@@ -641,6 +721,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < node_count; ++i) {
     const auto node = static_cast<std::size_t>(i);
+    w.node_velocity[node] = continuity_velocity(nodes, w.constraint[node], node);
     w.node_acceleration[node] = continuity_acceleration(nodes, w.constraint[node], node, theta, dt);
   }
 
@@ -655,28 +736,28 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
       const auto node = static_cast<std::size_t>(element[a]);
       x[a] = nodes.x[node];
       x_old[a] = nodes.x_old[node];
-      v[a] = continuity_velocity(nodes, w.constraint[node], node);
+      v[a] = w.node_velocity[node];
       for (int d = 0; d < Dim; ++d) acceleration[d] += w.node_acceleration[node][d] / npe;
       p_old[a] = nodes.p_old[node];
       p_rate[a] = nodes.p_rate[node];
     }
     double* He = w.element_H.data() + static_cast<std::size_t>(s) * packed;
     double* Fe = w.element_F.data() + static_cast<std::size_t>(s) * npe;
-    fem::SimplexGeometry<Dim> g;
+    // Kept for the next momentum assembly, on these positions (Workspace::geometry_current).
+    fem::SimplexGeometry<Dim>& g = w.element_geometry[s];
     const bool excluded = w.excluded[e] != 0;
-    if (excluded || !fem::compute_geometry<Dim>(x, g)) {
+    w.geometry_ok[s] = !excluded && fem::compute_geometry<Dim>(x, g) ? 1 : 0;
+    if (!w.geometry_ok[s]) {
+      g = fem::SimplexGeometry<Dim>{};
       all_ok = all_ok && excluded;
       std::fill(He, He + packed, 0.0);
       std::fill(Fe, Fe + npe, 0.0);
-      w.element_tau[e] = 0.0;
-      w.element_volume[e] = 0.0;  // its free-surface faces are skipped too
-      w.element_L[e] = fem::Tensor<Dim>{};
+      w.element_tau[s] = 0.0;
+      w.element_volume[s] = 0.0;  // its free-surface faces are skipped too
       if (excluded) sliver_volume_rate<Dim>(x, x_old, dt, Fe);
       continue;
     }
     const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
-    const auto L = fem::velocity_gradient<Dim>(g, v);
-    w.element_L[e] = L;
     const double mu_tau = stabilization_viscosity(materials_, material, element_viscosity_[e]);
     fem::PressureElementInput in;
     in.density = material.density;
@@ -689,10 +770,11 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     const double signed_volume = fem::signed_volume<Dim>(x);
     const double orientation = signed_volume < 0.0 ? -1.0 : 1.0;
     in.volume_rate = orientation * (signed_volume - fem::signed_volume<Dim>(x_old)) / dt;
-    w.element_tau[e] = in.tau;
-    w.element_volume[e] = g.volume;
+    w.element_tau[s] = in.tau;
+    w.element_volume[s] = g.volume;
     fem::pressure_element<Dim>(g, in, settings_.gravity, acceleration, p_old, p_rate, He, Fe);
   }
+  w.geometry_current = true;
 
   w.pressure_pattern.scatter(w.element_H, w.H);
   w.pressure_pattern.scatter(w.element_F, w.F);
@@ -702,13 +784,17 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
   for (std::size_t f = 0; f < mesh.boundary.size(); ++f) {
     if (!w.open_face[f]) continue;
     const int e = mesh.boundary.element[f];
-    if (w.element_volume[e] <= 0.0) continue;
+    const int s = w.pressure_pattern.slot(e);
+    if (w.element_volume[s] <= 0.0) continue;
     const auto& face_nodes = mesh.boundary.nodes[f];
     std::array<Vec<Dim>, Dim> face;
     Vec<Dim> normal;
     const double measure = boundary_face_normal<Dim>(mesh, f, face, normal);
     if (!(measure > 0.0)) continue;
-    const auto& L = w.element_L[e];
+    // The element's velocity gradient as the element loop had it (its geometry and velocities).
+    std::array<Vec<Dim>, Dim + 1> v;
+    for (int a = 0; a < Dim + 1; ++a) v[a] = w.node_velocity[static_cast<std::size_t>(mesh.elements.nodes[e][a])];
+    const auto L = fem::velocity_gradient<Dim>(w.element_geometry[s], v);
     double d_n = 0.0;
     for (int i = 0; i < Dim; ++i)
       for (int j = 0; j < Dim; ++j) d_n += normal[i] * 0.5 * (L[i][j] + L[j][i]) * normal[j];
@@ -718,7 +804,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
     const Material& material = materials_.materials[static_cast<std::size_t>(mesh.elements.material[e])];
     const double surface_pressure = 2.0 * stabilization_viscosity(materials_, material, element_viscosity_[e]) * d_n;
     double diagonal[Dim], rhs[Dim];
-    fem::free_surface_face<Dim>(measure, w.element_volume[e], w.element_tau[e], surface_pressure, diagonal, rhs);
+    fem::free_surface_face<Dim>(measure, w.element_volume[s], w.element_tau[s], surface_pressure, diagonal, rhs);
     for (int a = 0; a < Dim; ++a) {
       const int row = w.active_index[static_cast<std::size_t>(face_nodes[a])];
       values[w.pressure_pattern.position(row, 0, row, 0)] += diagonal[a];
@@ -731,6 +817,7 @@ bool TwoStepScheme<Dim>::assemble_pressure(const ParticleMesh<Dim>& mesh, double
 template <int Dim>
 void TwoStepScheme<Dim>::update_positions(ParticleMesh<Dim>& mesh, double dt) const {
   auto& nodes = mesh.nodes;
+  work_->geometry_current = false;  // the elements' geometry is that of the old positions
   const double theta = settings_.theta;
   const int n = static_cast<int>(nodes.size());
 #pragma omp parallel for schedule(static)

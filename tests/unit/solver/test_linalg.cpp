@@ -94,6 +94,55 @@ TEST(AssemblyPattern, ScatterIsSymmetricAndIndependentOfThreadsAndInElementOrder
   EXPECT_GT(A1.diagonal().minCoeff(), 0.0);
 }
 
+// gather_strips (values computed by the caller, row strip by row strip) sums as scatter()
+// does, in element order: with the stored values read through slot(), bitwise scatter's matrix
+// on any thread count. The values span 8 decades, so that another order of the sums changes
+// the bits; sum_over_elements is the serial element loop's sums, bitwise.
+TEST(AssemblyPattern, GatherStripsIsBitwiseTheScatterOfTheSameValues) {
+  auto problem = grid(16);
+  std::shuffle(problem.elements.begin(), problem.elements.end(), std::mt19937(7));  // slots other than the elements
+  constexpr int block = 2, m = 3 * block;
+  AssemblyPattern<3> pattern;
+  pattern.build(problem.n_nodes, block, problem.elements, static_cast<int>(problem.elements.size()));
+  const int packed = pattern.element_upper_size();
+  std::vector<double> values(problem.elements.size() * static_cast<std::size_t>(packed));
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = std::sin(0.37 * static_cast<double>(k)) * std::pow(10.0, static_cast<double>(k % 9));
+  const SparseMatrix reference = [&] {
+    SparseMatrix A = pattern.make_matrix();
+    pattern.scatter(values, A);
+    return A;
+  }();
+  auto strip = [&](int s, int la, double* out) {
+    const double* ke = values.data() + static_cast<std::size_t>(s) * packed;
+    for (int i = 0; i < block; ++i)
+      for (int c = 0; c < m; ++c) {
+        const int r = la * block + i;
+        out[i * m + c] = ke[r <= c ? upper_index(m, r, c) : upper_index(m, c, r)];
+      }
+  };
+  std::vector<double> per_element(problem.elements.size());
+  for (std::size_t e = 0; e < per_element.size(); ++e) per_element[e] = std::cos(1.3 * static_cast<double>(e)) * std::pow(10.0, static_cast<double>(e % 7));
+  std::vector<double> serial(static_cast<std::size_t>(problem.n_nodes), 0.0), per_slot(per_element.size());
+  for (std::size_t e = 0; e < per_element.size(); ++e) {
+    for (auto node : problem.elements[e]) serial[static_cast<std::size_t>(node)] += per_element[e];
+    per_slot[static_cast<std::size_t>(pattern.slot(static_cast<int>(e)))] = per_element[e];
+  }
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    SparseMatrix A = pattern.make_matrix();
+    std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), 1.0);  // overwritten, not added to
+    pattern.gather_strips<block>(A, strip);
+    ASSERT_EQ(A.nonZeros(), reference.nonZeros());
+    for (int k = 0; k < A.nonZeros(); ++k) ASSERT_EQ(A.valuePtr()[k], reference.valuePtr()[k]) << threads << " threads, entry " << k;
+    Vector sums;
+    pattern.sum_over_elements(per_slot, sums);
+    for (int a = 0; a < problem.n_nodes; ++a) ASSERT_EQ(sums[a], serial[static_cast<std::size_t>(a)]) << threads << " threads, node " << a;
+  }
+  omp_set_num_threads(1);
+  SparseMatrix other_block = pattern.make_matrix();
+  EXPECT_THROW(pattern.gather_strips<1>(other_block, [](int, int, double* out) { std::fill(out, out + 3, 0.0); }), std::logic_error);
+}
+
 TEST(LinearSolvers, AllBackendsAgree) {
   const auto problem = grid(20);
   AssemblyPattern<3> pattern;

@@ -109,9 +109,11 @@ NodeGraph strong_couplings(const SparseMatrix& A, int block, double threshold) {
 
 // Greedy aggregation in node order (Vanek et al.): 1. a node whose strong neighbours are all
 // free seeds an aggregate with them; 2. the nodes left join the aggregate of their strongest
-// neighbour from pass 1; 3. what is still left aggregates with its free neighbours.
+// neighbour from pass 1; 3. what is still left aggregates with its free neighbours, except,
+// without `keep_isolated`, a node with no strong neighbour: it stays out of every aggregate
+// (-1), its error left to the smoother (AmgSettings::aggregate_isolated).
 // Returns node -> aggregate; `count` receives the number of aggregates.
-std::vector<int> aggregate(const NodeGraph& graph, int& count) {
+std::vector<int> aggregate(const NodeGraph& graph, bool keep_isolated, int& count) {
   const int n = static_cast<int>(graph.start.size()) - 1;
   std::vector<int> owner(static_cast<std::size_t>(n), -1);
   count = 0;
@@ -139,6 +141,7 @@ std::vector<int> aggregate(const NodeGraph& graph, int& count) {
   }
   for (int a = 0; a < n; ++a) {
     if (owner[a] >= 0) continue;
+    if (!keep_isolated && graph.start[a] == graph.start[a + 1]) continue;
     owner[a] = count;
     for (int k = graph.start[a]; k < graph.start[a + 1]; ++k) {
       const int b = graph.neighbours[static_cast<std::size_t>(k)];
@@ -150,15 +153,17 @@ std::vector<int> aggregate(const NodeGraph& graph, int& count) {
 }
 
 // Tentative prolongator: component i of node a -> component i of its aggregate, scaled so
-// that each column has unit norm (the constant near-null-space vector, orthonormalized).
+// that each column has unit norm (the constant near-null-space vector, orthonormalized); a
+// node of no aggregate (-1) has a zero row.
 SparseMatrix tentative_prolongator(const std::vector<int>& owner, int count, int block) {
   std::vector<int> size(static_cast<std::size_t>(count), 0);
-  for (int agg : owner) ++size[static_cast<std::size_t>(agg)];
+  for (int agg : owner)
+    if (agg >= 0) ++size[static_cast<std::size_t>(agg)];
   const int n = static_cast<int>(owner.size());
   SparseMatrix T(n * block, count * block);
   T.reserve(Eigen::VectorXi::Constant(n * block, 1));
   for (int a = 0; a < n; ++a)
-    for (int i = 0; i < block; ++i)
+    for (int i = 0; i < block && owner[a] >= 0; ++i)
       T.insert(a * block + i, owner[a] * block + i) = 1.0 / std::sqrt(static_cast<double>(size[owner[a]]));
   T.makeCompressed();
   return T;
@@ -223,8 +228,8 @@ void SmoothedAggregationAmg::setup(const SparseMatrix& matrix, const AmgSettings
     const SparseMatrix& A = op(levels_.back());
     if (A.rows() <= settings.coarsest_unknowns || static_cast<int>(levels_.size()) >= settings.max_levels) break;
     int count = 0;
-    const auto owner = aggregate(strong_couplings(A, block, threshold), count);
-    if (count * block > 0.8 * static_cast<double>(A.rows())) break;  // coarsening stalled
+    const auto owner = aggregate(strong_couplings(A, block, threshold), settings.aggregate_isolated, count);
+    if (count == 0 || count * block > 0.8 * static_cast<double>(A.rows())) break;  // nothing to coarsen, or stalled
     const SparseMatrix T = tentative_prolongator(owner, count, block);
     // P = (I - omega D^-1 A) T, omega = 4 / (3 lambda_max): damps the high-frequency part
     // of the tentative basis functions (the "smoothed" of smoothed aggregation).

@@ -30,6 +30,14 @@ struct AmgSettings {
   double strength_threshold = 0.08;   // |A_ab| > threshold sqrt(|A_aa| |A_bb|): strong
   int coarsest_unknowns = 800;        // dense Cholesky below this size
   int max_levels = 12;
+  // A node without strong couplings forms a one-node aggregate (true) or is left out of the
+  // coarse levels, its error to the smoother (false). Its row is then nearly diagonal (the
+  // mass term dominates it: the water of K, whose viscosity is 1e-3 Pa s), so that Jacobi's
+  // smoothing solves it; kept, such nodes made the coarse level of the Vajont medium's K 70k
+  // of 135k unknowns (operator complexity 5.5, 2 levels), left out 5.4k (1.13, 3 levels),
+  // CG iterations the same (48-50 to 1e-5): a V-cycle 0.41 -> 0.06 s (bench/solver/README.md).
+  // true for H (as validated), false for K (AmgCg, block > 1).
+  bool aggregate_isolated = true;
   int smoother_degree = 2;            // Chebyshev degree of pre- and post-smoothing
   double smoother_range = 20.0;       // smooths eigenvalues in [lambda_max / range, lambda_max]
 };
@@ -50,6 +58,8 @@ class SmoothedAggregationAmg {
   void clear() { levels_ = {}; }
 
   int level_count() const { return static_cast<int>(levels_.size()); }
+  // Unknowns of level `i` (0: the finest).
+  Eigen::Index level_rows(int i) const { return op(levels_[static_cast<std::size_t>(i)]).rows(); }
   // Sum of the nonzeros of all level matrices over those of the finest one.
   double operator_complexity() const;
 

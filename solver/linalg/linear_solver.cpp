@@ -241,6 +241,7 @@ class AmgCg final : public LinearSolver {
  public:
   explicit AmgCg(const SolverSettings& settings) : settings_(settings) {
     amg_settings_.block = settings.block;
+    amg_settings_.aggregate_isolated = settings.block == 1;
   }
   void analyze(const SparseMatrix&) override { preconditioned_ = false; }
   void release() override {

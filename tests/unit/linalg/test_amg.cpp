@@ -1,6 +1,7 @@
 // CG with the smoothed-aggregation AMG preconditioner: solves what CHOLMOD solves, and its
 // iteration count grows far more slowly under mesh refinement than Jacobi-CG's, the reason
 // it is offered for the scheme's systems (solver/linalg/amg.hpp).
+#include "solver/linalg/amg.hpp"
 #include "solver/linalg/linear_solver.hpp"
 #include "solver/linalg/sparse_pattern.hpp"
 
@@ -15,8 +16,10 @@ namespace {
 // Unit square, n x n cells split into right triangles: P1 Laplacian plus a lumped mass
 // `mass` (the pressure matrix H's structure), on `block` unknowns per node. With block 2 the
 // element matrix adds a grad-div term `bulk` (int div(u) div(w)), which couples the
-// components as the bulk tangent does in the momentum matrix K.
-SparseMatrix square_matrix(int n, int block, double mass, double bulk) {
+// components as the bulk tangent does in the momentum matrix K. The elements of the right
+// half (centroid x > 0.5) have their Laplacian and grad-div terms times `right_coefficient`
+// (a viscosity jump between the two halves; the mass term is the same everywhere).
+SparseMatrix square_matrix(int n, int block, double mass, double bulk, double right_coefficient = 1.0) {
   std::vector<std::array<std::int32_t, 3>> elements;
   std::vector<std::array<double, 2>> x(static_cast<std::size_t>((n + 1) * (n + 1)));
   for (int j = 0; j <= n; ++j)
@@ -37,6 +40,7 @@ SparseMatrix square_matrix(int n, int block, double mass, double bulk) {
     const auto& p2 = x[elements[e][2]];
     const double det = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p2[0] - p0[0]) * (p1[1] - p0[1]);
     const double area = 0.5 * std::abs(det);
+    const double coefficient = (p0[0] + p1[0] + p2[0]) / 3.0 > 0.5 ? right_coefficient : 1.0;
     // Gradients of the barycentric coordinates.
     const std::array<std::array<double, 2>, 3> grad = {{{(p1[1] - p2[1]) / det, (p2[0] - p1[0]) / det},
                                                         {(p2[1] - p0[1]) / det, (p0[0] - p2[0]) / det},
@@ -45,8 +49,9 @@ SparseMatrix square_matrix(int n, int block, double mass, double bulk) {
     for (int r = 0; r < m; ++r)
       for (int c = r; c < m; ++c) {
         const int a = r / block, i = r % block, b = c / block, j = c % block;
-        double value = bulk * area * grad[a][i] * grad[b][j];
-        if (i == j) value += area * (grad[a][0] * grad[b][0] + grad[a][1] * grad[b][1]) + (a == b ? mass * area / 3 : 0.0);
+        double value = coefficient * bulk * area * grad[a][i] * grad[b][j];
+        if (i == j)
+          value += coefficient * area * (grad[a][0] * grad[b][0] + grad[a][1] * grad[b][1]) + (a == b ? mass * area / 3 : 0.0);
         ke[upper_index(m, r, c)] = value;
       }
   }
@@ -90,11 +95,12 @@ Outcome solve_both(const SparseMatrix& A, int block, double tolerance) {
   return {stats.iterations, (x - reference).norm() / reference.norm()};
 }
 
-int jacobi_iterations(const SparseMatrix& A, double tolerance) {
+int jacobi_iterations(const SparseMatrix& A, double tolerance, int block = 1) {
   SolverSettings settings;
   settings.kind = SolverKind::cg_jacobi;
   settings.tolerance = tolerance;
   settings.max_iterations = 20000;
+  settings.block = block;
   auto solver = make_linear_solver(settings);
   solver->analyze(A);
   solver->factorize(A);
@@ -124,6 +130,39 @@ TEST(AmgCg, VectorProblemWithGradDivTerm) {
   const auto outcome = solve_both(square_matrix(64, 2, 50.0, 10.0), 2, 1.0e-10);
   EXPECT_LT(outcome.error, 1.0e-7);
   EXPECT_LE(outcome.iterations, 60);
+}
+
+// The momentum matrix K of a slide in a lake (the Vajont case): a stiff body (rock, apparent
+// viscosity up to 1e9 Pa s: the viscous and bulk-tangent terms dwarf the mass term) next to a
+// soft one (water, 1e-3 Pa s: the mass term dominates, its nodes have no strong coupling).
+// A viscosity jump of 1e6 across the middle of the square.
+SparseMatrix stiff_body_in_water(int n) { return square_matrix(n, 2, 50.0, 10.0, 1.0e-6); }
+
+TEST(AmgCg, ViscosityJumpSolvedInFewerIterationsThanJacobi) {
+  const SparseMatrix A = stiff_body_in_water(48);
+  const auto outcome = solve_both(A, 2, 1.0e-10);  // relative residual <= 1e-10, as Jacobi's
+  EXPECT_LT(outcome.error, 1.0e-6);
+  const int jacobi = jacobi_iterations(A, 1.0e-10, 2);
+  // Measured: AMG-CG 34 iterations, Jacobi-CG 614 (the same with one-node aggregates).
+  EXPECT_LT(5 * outcome.iterations, jacobi) << outcome.iterations << " against " << jacobi;
+}
+
+TEST(Amg, NodesWithoutStrongCouplingsAreLeftToTheSmoother) {
+  // The soft half's nodes are solved by the Jacobi smoothing (their rows are nearly diagonal);
+  // as one-node aggregates they made the coarse level as large as half the fine one and CG's
+  // V-cycle several times as costly (Vajont medium K: operator complexity 5.5 against 1.13,
+  // 0.41 against 0.06 s per V-cycle). Left out, the coarse levels hold the stiff half.
+  const SparseMatrix A = stiff_body_in_water(48);
+  AmgSettings settings;
+  settings.block = 2;
+  settings.aggregate_isolated = false;
+  SmoothedAggregationAmg amg;
+  amg.setup(A, settings);
+  ASSERT_GE(amg.level_count(), 2);
+  EXPECT_LT(amg.operator_complexity(), 1.5);
+  // Measured: 306 coarse unknowns of 4802, complexity 1.08; with one-node aggregates 2658
+  // and 3.54.
+  EXPECT_LT(amg.level_rows(1), A.rows() / 8) << amg.level_rows(1) << " of " << A.rows();
 }
 
 // An AMG-CG solver to 1e-10 with its hierarchy built on A; `reuse` keeps that hierarchy

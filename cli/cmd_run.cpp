@@ -646,8 +646,10 @@ int run_dimension(const formats::CaseConfig& config, const RunOptions& run_optio
   auto progress = ProgressReporter::on_stderr(options.progress, "run");
   const double span = std::max(time.end_time - start_time, 1e-300);
   auto on_step = [&](const solver::StepReport& r, const solver::ParticleMesh<Dim>& m) {
-    spdlog::debug("run: step {} t = {} s dt = {:.3g} s, {} iterations, {} cut-backs", r.step, r.time, r.dt,
-                  r.scheme.iterations, r.cutbacks);
+    spdlog::debug("run: step {} t = {} s dt = {:.3g} s, {} iterations, {} cut-backs; CG iterations K {} H {}; "
+                  "seconds: assembly {:.2f} K {:.2f} H {:.2f}", r.step, r.time, r.dt, r.scheme.iterations, r.cutbacks,
+                  r.scheme.momentum_solver_iterations, r.scheme.pressure_solver_iterations, r.scheme.assembly_seconds,
+                  r.scheme.momentum_solve_seconds, r.scheme.pressure_solve_seconds);
     outputs.after_step(r, *remesh.remeshed, m, simulation);
     progress.update((r.time - start_time) / span,
                     fmt::format("t={:.4g} s step {} dt={:.2e} s iter {}", r.time, r.step, r.dt, r.scheme.iterations));

@@ -10,6 +10,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "solver/mesh/geometry.hpp"
+#include "solver/mesh/thread_blocks.hpp"
 #include "solver/mesh/wall_contact.hpp"
 
 namespace slidewave::solver {
@@ -325,27 +327,74 @@ bool kept_status(std::int32_t status) { return status == status_fluid || status 
 // correction could move none of its nodes without turning it over. Dropping one can expose
 // the next one of a row of slivers in the same plane: passes until none is left.
 template <int Dim>
-void drop_surface_slivers(Triangulation<Dim>& t, const Nodes<Dim>& nodes, RemeshStats& stats) {
+void drop_surface_slivers(Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::Cell>& cells, const Nodes<Dim>& nodes,
+                          RemeshStats& stats) {
   stats.dropped_slivers = 0;
+  // Only a kept flat sliver of fluid nodes can go, and the passes change no cell's nodes:
+  // those are found once, on the threads (a test of every cell in every pass was 0.19 s of a
+  // 207k-node remesh), and each pass tests their exposed faces in iteration order, as a pass
+  // over all cells did.
+  const auto candidates = indices_where(cells.size(), [&](std::size_t k) {
+    const auto c = cells[k];
+    if (!kept_status(c->info())) return false;
+    const auto ids = cell_nodes<Dim>(c);
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); })) return false;
+    return is_flat_sliver<Dim>(positions(nodes, ids));
+  });
   for (int pass = 0; pass < 8; ++pass) {
     std::size_t dropped = 0;
-    for (auto c : Cgal<Dim>::cells(t)) {
+    for (const auto k : candidates) {
+      const auto c = cells[k];
       if (!kept_status(c->info())) continue;
       int exposed = 0;
-      for (int k = 0; k <= Dim; ++k) {
-        const auto nb = c->neighbor(k);
+      for (int j = 0; j <= Dim; ++j) {
+        const auto nb = c->neighbor(j);
         if (t.is_infinite(nb) || !kept_status(nb->info())) ++exposed;
       }
-      const auto ids = cell_nodes<Dim>(c);
-      if (exposed < 2 || std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
-        continue;
-      if (!is_flat_sliver<Dim>(positions(nodes, ids))) continue;
+      if (exposed < 2) continue;
       c->info() = no_index;
       ++dropped;
     }
     stats.dropped_slivers += dropped;
     if (dropped == 0) break;
   }
+}
+
+// Element numbers in iteration order for the kept cells (the cell info; no_index for the
+// others), and the count of dropped cells of rigid nodes only. On the threads, each taking a
+// block of cells: a block's numbers start after the kept cells of the blocks before it.
+template <int Dim>
+std::size_t number_kept_cells(const std::vector<typename Cgal<Dim>::Cell>& cells, const Nodes<Dim>& nodes, RemeshStats& stats) {
+  std::vector<std::size_t> block_start;
+  std::size_t dropped_rigid = 0;
+#pragma omp parallel reduction(+ : dropped_rigid)
+  {
+    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+#pragma omp single
+    block_start.assign(static_cast<std::size_t>(threads) + 1, 0);
+    const auto [first, last] = thread_block(cells.size(), id, threads);
+    std::size_t kept = 0;
+    for (std::size_t k = first; k < last; ++k) {
+      if (kept_status(cells[k]->info())) {
+        ++kept;
+        continue;
+      }
+      const auto ids = cell_nodes<Dim>(cells[k]);
+      if (std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
+        ++dropped_rigid;
+    }
+    block_start[static_cast<std::size_t>(id) + 1] = kept;
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t b = 0; b < static_cast<std::size_t>(threads); ++b) block_start[b + 1] += block_start[b];
+    auto next = static_cast<std::int32_t>(block_start[static_cast<std::size_t>(id)]);
+    for (std::size_t k = first; k < last; ++k) {
+      auto& info = cells[k]->info();
+      info = kept_status(info) ? next++ : no_index;
+    }
+  }
+  stats.dropped_rigid = dropped_rigid;
+  return block_start.back();
 }
 
 // The alpha-shape and rigid filters: the cell info becomes the element index (-1: dropped).
@@ -358,15 +407,13 @@ void drop_surface_slivers(Triangulation<Dim>& t, const Nodes<Dim>& nodes, Remesh
 // side of its nodes' wall normals, and is connected to a kept simplex that has a fluid node
 // through at most wedge_layers such wedges: wetted wall corners are water, dry ones are not.
 template <int Dim>
-void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls& wet, const PreviousDomain<Dim>& domain,
-                  const std::vector<std::int32_t>& origin, const RemeshSettings& settings, RemeshStats& stats) {
+void filter_cells(Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::Cell>& cells, const Nodes<Dim>& nodes, const WetWalls& wet,
+                  const PreviousDomain<Dim>& domain, const std::vector<std::int32_t>& origin, const RemeshSettings& settings,
+                  RemeshStats& stats) {
   stats.dropped_alpha = stats.dropped_rigid = stats.dropped_dry = stats.dropped_bridges = 0;
-  // Each cell's status depends on its own nodes only: the cells on all threads (the handles
-  // first gathered in iteration order; CGAL's container has no random access). The later
-  // passes read the neighbours' statuses and stay serial.
-  std::vector<typename Cgal<Dim>::Cell> cells;
-  cells.reserve(Cgal<Dim>::cell_count(t));
-  for (auto c : Cgal<Dim>::cells(t)) cells.push_back(c);
+  // Each cell's status depends on its own nodes only: the cells on all threads (`cells`: the
+  // handles in iteration order; CGAL's container has no random access). The later passes
+  // read the neighbours' statuses and stay serial, over the few cells they can change.
   const auto count = static_cast<std::ptrdiff_t>(cells.size());
   std::size_t dropped_alpha = 0, dropped_dry = 0, dropped_bridges = 0;
 #pragma omp parallel for schedule(static) reduction(+ : dropped_alpha, dropped_dry, dropped_bridges)
@@ -401,12 +448,14 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
   const auto kept_before = [](std::int32_t status, int layer) {
     return status == status_fluid || (status <= status_wedge_kept - 1 && status > status_wedge_kept - layer);
   };
+  const auto wedges = indices_where(cells.size(), [&](std::size_t k) { return cells[k]->info() == status_wall_wedge; });
   for (int layer = 1; layer <= wedge_layers; ++layer) {
     bool grew = false;
-    for (auto c : Cgal<Dim>::cells(t)) {
+    for (const auto k : wedges) {
+      const auto c = cells[k];
       if (c->info() != status_wall_wedge) continue;
-      for (int k = 0; k <= Dim; ++k) {
-        const auto nb = c->neighbor(k);
+      for (int j = 0; j <= Dim; ++j) {
+        const auto nb = c->neighbor(j);
         if (!t.is_infinite(nb) && kept_before(nb->info(), layer)) {
           c->info() = status_wedge_kept - layer;
           grew = true;
@@ -416,20 +465,8 @@ void filter_cells(Triangulation<Dim>& t, const Nodes<Dim>& nodes, const WetWalls
     }
     if (!grew) break;
   }
-  drop_surface_slivers<Dim>(t, nodes, stats);
-  std::int32_t next = 0;
-  for (auto c : Cgal<Dim>::cells(t)) {
-    const std::int32_t status = c->info();
-    if (kept_status(status)) {
-      c->info() = next++;
-    } else {
-      const auto ids = cell_nodes<Dim>(c);
-      if (std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
-        ++stats.dropped_rigid;
-      c->info() = no_index;
-    }
-  }
-  stats.elements = static_cast<std::size_t>(next);
+  drop_surface_slivers<Dim>(t, cells, nodes, stats);
+  stats.elements = number_kept_cells<Dim>(cells, nodes, stats);
   stats.delaunay_cells = Cgal<Dim>::cell_count(t);
 }
 
@@ -472,45 +509,72 @@ std::array<std::int32_t, Dim> outward_face(const Nodes<Dim>& nodes, const std::a
 }
 
 // Elements, their materials, boundary faces and node flags from the filtered triangulation.
+// On the threads, each taking a block of the kept cells (element order = iteration order):
+// an element is written by one thread, a block's boundary faces go after those of the blocks
+// before it (the order of a serial pass), and the node flags are only ever set to 1.
 template <int Dim>
-void extract(const Triangulation<Dim>& t, ParticleMesh<Dim>& mesh, RemeshStats& stats) {
+void extract(const Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::Cell>& cells, ParticleMesh<Dim>& mesh, RemeshStats& stats) {
   Nodes<Dim>& nodes = mesh.nodes;
   Elements<Dim>& elements = mesh.elements;
   BoundaryFaces<Dim>& boundary = mesh.boundary;
-  elements.nodes.clear();
-  elements.material.clear();
-  elements.nodes.reserve(stats.elements);
-  elements.material.reserve(stats.elements);
-  boundary.nodes.clear();
-  boundary.element.clear();
-  boundary.free_surface.clear();
+  const auto kept = indices_where(cells.size(), [&](std::size_t k) { return cells[k]->info() != no_index; });
+  elements.nodes.resize(kept.size());
+  elements.material.resize(kept.size());
   std::vector<std::uint8_t> in_element(nodes.size(), 0);
   std::fill(nodes.free_surface.begin(), nodes.free_surface.end(), std::uint8_t{0});
-  stats.free_surface_faces = 0;
-  std::vector<typename Cgal<Dim>::Cell> wedges;
-
-  for (auto c : Cgal<Dim>::cells(t)) {
-    if (c->info() == no_index) continue;
-    const auto ids = cell_nodes<Dim>(c);
-    elements.nodes.push_back(ids);
-    const std::int32_t material = element_material(nodes, ids);
-    if (material == no_index) wedges.push_back(c);  // a wall wedge: no fluid node votes
-    elements.material.push_back(material);
-    for (const auto i : ids) in_element[static_cast<std::size_t>(i)] = 1;
-    for (int k = 0; k <= Dim; ++k) {
-      const auto neighbour = c->neighbor(k);
-      if (!t.is_infinite(neighbour) && neighbour->info() != no_index) continue;
-      const auto face = outward_face(nodes, ids, k);
-      const bool free = std::any_of(face.begin(), face.end(), [&](std::int32_t i) { return !is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
-      boundary.nodes.push_back(face);
-      boundary.element.push_back(c->info());
-      boundary.free_surface.push_back(free ? 1 : 0);
-      if (!free) continue;
-      ++stats.free_surface_faces;
-      for (const auto i : face)
-        if (!is_rigid(nodes.kind[static_cast<std::size_t>(i)])) nodes.free_surface[static_cast<std::size_t>(i)] = 1;
+  const auto set = [](std::uint8_t& flag) { std::atomic_ref<std::uint8_t>(flag).store(1, std::memory_order_relaxed); };
+  const auto on_boundary = [&](const typename Cgal<Dim>::Cell& c, int k) {
+    const auto neighbour = c->neighbor(k);
+    return t.is_infinite(neighbour) || neighbour->info() == no_index;
+  };
+  std::vector<std::size_t> face_start;
+  std::size_t free_faces = 0;
+#pragma omp parallel reduction(+ : free_faces)
+  {
+    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+#pragma omp single
+    face_start.assign(static_cast<std::size_t>(threads) + 1, 0);
+    const auto [first, last] = thread_block(kept.size(), id, threads);
+    std::size_t faces = 0;
+    for (std::size_t e = first; e < last; ++e) {
+      const auto c = cells[kept[e]];
+      const auto ids = cell_nodes<Dim>(c);
+      elements.nodes[e] = ids;
+      elements.material[e] = element_material(nodes, ids);  // no_index: a wall wedge, no fluid node votes
+      for (const auto i : ids) set(in_element[static_cast<std::size_t>(i)]);
+      for (int k = 0; k <= Dim; ++k) faces += on_boundary(c, k) ? 1 : 0;
+    }
+    face_start[static_cast<std::size_t>(id) + 1] = faces;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t b = 0; b < static_cast<std::size_t>(threads); ++b) face_start[b + 1] += face_start[b];
+      boundary.nodes.resize(face_start.back());
+      boundary.element.resize(face_start.back());
+      boundary.free_surface.resize(face_start.back());
+    }
+    std::size_t f = face_start[static_cast<std::size_t>(id)];
+    for (std::size_t e = first; e < last; ++e) {
+      const auto c = cells[kept[e]];
+      const auto ids = elements.nodes[e];
+      for (int k = 0; k <= Dim; ++k) {
+        if (!on_boundary(c, k)) continue;
+        const auto face = outward_face(nodes, ids, k);
+        const bool free = std::any_of(face.begin(), face.end(), [&](std::int32_t i) { return !is_rigid(nodes.kind[static_cast<std::size_t>(i)]); });
+        boundary.nodes[f] = face;
+        boundary.element[f] = c->info();
+        boundary.free_surface[f++] = free ? 1 : 0;
+        if (!free) continue;
+        ++free_faces;
+        for (const auto i : face)
+          if (!is_rigid(nodes.kind[static_cast<std::size_t>(i)])) set(nodes.free_surface[static_cast<std::size_t>(i)]);
+      }
     }
   }
+  stats.free_surface_faces = free_faces;
+  std::vector<typename Cgal<Dim>::Cell> wedges;
+  for (std::size_t e = 0; e < kept.size(); ++e)
+    if (elements.material[e] == no_index) wedges.push_back(cells[kept[e]]);
   // Wall wedges take the material of a kept neighbour, layer by layer as they were kept
   // (element index = cell info, both in iteration order).
   for (int layer = 0; layer < wedge_layers && !wedges.empty(); ++layer)
@@ -694,16 +758,29 @@ std::vector<std::int32_t> manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>
   const auto removable = [&](std::size_t k) {
     return keep[k] && !protect[k] && !is_rigid(nodes.kind[k]) && in_element[k] && !on_boundary[k] && !nodes.free_surface[k];
   };
+  const auto close = [&](std::size_t ia, std::size_t ib) {
+    const double limit = settings.removal_distance * 0.5 * (nodes.h[ia] + nodes.h[ib]);
+    const auto d = sub(nodes.x[ia], nodes.x[ib]);
+    return dot(d, d) < limit * limit;
+  };
+  // The decisions depend on the ones before (keep, protect): the elements with a close pair
+  // are found on the threads, then decided on in element order, as a pass over all did.
+  const auto with_close_pair = indices_where(elements.size(), [&](std::size_t e) {
+    const auto& element = elements[e];
+    for (int a = 0; a <= Dim; ++a)
+      for (int b = a + 1; b <= Dim; ++b)
+        if (close(static_cast<std::size_t>(element[static_cast<std::size_t>(a)]), static_cast<std::size_t>(element[static_cast<std::size_t>(b)])))
+          return true;
+    return false;
+  });
   std::size_t removed = 0;
-  for (const auto& element : elements)
+  for (const auto e : with_close_pair) {
+    const auto& element = elements[e];
     for (int a = 0; a <= Dim; ++a)
       for (int b = a + 1; b <= Dim; ++b) {
         const auto ia = static_cast<std::size_t>(element[static_cast<std::size_t>(a)]);
         const auto ib = static_cast<std::size_t>(element[static_cast<std::size_t>(b)]);
-        if (!keep[ia] || !keep[ib]) continue;
-        const double limit = settings.removal_distance * 0.5 * (nodes.h[ia] + nodes.h[ib]);
-        const auto d = sub(nodes.x[ia], nodes.x[ib]);
-        if (dot(d, d) >= limit * limit) continue;
+        if (!keep[ia] || !keep[ib] || !close(ia, ib)) continue;
         const std::size_t first = std::max(ia, ib), second = std::min(ia, ib);  // higher index goes
         const std::size_t victim = removable(first) ? first : removable(second) ? second : n;
         if (victim == n) continue;
@@ -711,6 +788,7 @@ std::vector<std::int32_t> manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>
         protect[victim == ia ? ib : ia] = 1;  // its partner stays
         ++removed;
       }
+  }
 
   // Elements grown too large, or stretched (longest edge above insertion_edge_ratio
   // sqrt(Dim) h, ahead of the alpha test which would drop them), get a node at the
@@ -722,13 +800,13 @@ std::vector<std::int32_t> manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>
     std::array<std::int32_t, 2> edge;
     std::int32_t material;
   };
-  std::vector<Split> splits;
   const auto under_fluid = rigid_nodes_under_fluid(mesh);
   const double size_ratio = std::pow(settings.insertion_size_ratio, Dim);
   const double edge_ratio = settings.insertion_edge_ratio * std::sqrt(static_cast<double>(Dim));
-  for (std::size_t e = 0; e < elements.size(); ++e) {
+  // Each element decides alone (keep is final here): on the threads, the splits in element order.
+  auto splits = collect_in_order<Split>(elements.size(), [&](std::size_t e, std::vector<Split>& out) {
     const auto& ids = elements[e];
-    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return !keep[static_cast<std::size_t>(i)]; })) continue;
+    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return !keep[static_cast<std::size_t>(i)]; })) return;
     const double h = mean_h(nodes, ids);
     std::array<std::int32_t, 2> longest{-1, -1};
     double longest_length = 0.0;
@@ -742,18 +820,18 @@ std::vector<std::int32_t> manage_nodes(const ParticleMesh<Dim>& mesh, Nodes<Dim>
           longest = {std::min(ia, ib), std::max(ia, ib)};
         }
       }
-    if (longest[0] < 0) continue;
+    if (longest[0] < 0) return;
     const bool stretched = longest_length > edge_ratio * h;
     const bool large = std::abs(simplex_measure<Dim>(positions(nodes, ids))) > size_ratio * regular_simplex_measure<Dim>(h);
-    if (!stretched && !large) continue;
+    if (!stretched && !large) return;
     // Not split at all: a shorter edge instead leaves the element stretched over the bend,
     // split again at every remesh (measured on the Tujunga demo: the nodes went from 1 965 to
     // 12 275 in six steps at 30 s, and the run diverged). The alpha test drops it when it
     // stretches further.
-    if (midpoint_behind_wall(walls, nodes, static_cast<std::size_t>(longest[0]), static_cast<std::size_t>(longest[1]))) continue;
+    if (midpoint_behind_wall(walls, nodes, static_cast<std::size_t>(longest[0]), static_cast<std::size_t>(longest[1]))) return;
     const std::int32_t material = e < mesh.elements.material.size() ? mesh.elements.material[e] : no_index;
-    splits.push_back({longest, material >= 0 ? material : element_material(nodes, ids)});
-  }
+    out.push_back({longest, material >= 0 ? material : element_material(nodes, ids)});
+  });
   // Each edge once, in edge order (deterministic), with the material of its first element.
   std::stable_sort(splits.begin(), splits.end(), [](const Split& a, const Split& b) { return a.edge < b.edge; });
   Nodes<Dim> added;
@@ -816,12 +894,19 @@ double element_volume(const Nodes<Dim>& nodes, const std::array<std::int32_t, Di
   return std::abs(simplex_measure<Dim>(positions(nodes, ids)));
 }
 
+// The elements' volumes on the threads, summed in element order: the same bits whatever the
+// thread count.
 template <int Dim>
 std::vector<double> volume_per_bucket(const ParticleMesh<Dim>& mesh, std::size_t buckets) {
+  const auto count = static_cast<std::ptrdiff_t>(mesh.elements.size());
+  std::vector<double> each(mesh.elements.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t e = 0; e < count; ++e)
+    each[static_cast<std::size_t>(e)] = element_volume(mesh.nodes, mesh.elements.nodes[static_cast<std::size_t>(e)]);
   std::vector<double> volume(buckets, 0.0);
-  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+  for (std::size_t e = 0; e < each.size(); ++e) {
     const std::int32_t m = e < mesh.elements.material.size() ? mesh.elements.material[e] : no_index;
-    volume[bucket_of(m, buckets)] += element_volume(mesh.nodes, mesh.elements.nodes[e]);
+    volume[bucket_of(m, buckets)] += each[e];
   }
   return volume;
 }
@@ -1273,14 +1358,22 @@ void restore_volume(ParticleMesh<Dim>& mesh, const WallContact<Dim>& walls, cons
     slot[static_cast<std::size_t>(moved.groups.node[k])] = static_cast<std::int32_t>(k);
   }
   // Elements touching a moved node change; the others give a constant part of the volume.
+  // (Found and measured on the threads, the constant part summed in element order.)
+  const std::size_t ne = mesh.elements.size();
+  std::vector<double> untouched_volume(ne, -1.0);  // -1: touched
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(ne); ++k) {
+    const auto& ids = mesh.elements.nodes[static_cast<std::size_t>(k)];
+    if (std::none_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_moved[static_cast<std::size_t>(i)] != 0; }))
+      untouched_volume[static_cast<std::size_t>(k)] = element_volume(nodes, ids);
+  }
   std::vector<std::size_t> touched;
   std::vector<double> fixed(buckets, 0.0);
-  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
-    const auto& ids = mesh.elements.nodes[e];
-    if (std::any_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_moved[static_cast<std::size_t>(i)] != 0; }))
+  for (std::size_t e = 0; e < ne; ++e) {
+    if (untouched_volume[e] < 0.0)
       touched.push_back(e);
     else
-      fixed[bucket_of(mesh.elements.material[e], buckets)] += element_volume(nodes, ids);
+      fixed[bucket_of(mesh.elements.material[e], buckets)] += untouched_volume[e];
   }
   // A sliver that may turn over (below: sliver_floor > 0) counts with its signed measure:
   // turned over, it is an overlap of its neighbours, which the signed sum takes back, and
@@ -1468,8 +1561,13 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
   wet.renumber(new_index, mesh.nodes.size());
   follow(new_index);
   mesh.previous_node = std::move(origin);
-  filter_cells<Dim>(t, mesh.nodes, wet, domain, mesh.previous_node, settings, stats);
-  extract<Dim>(t, mesh, stats);
+  // The cell handles in iteration order (CGAL's container has no random access), for the
+  // loops on the threads.
+  std::vector<typename Cgal<Dim>::Cell> cells;
+  cells.reserve(Cgal<Dim>::cell_count(t));
+  for (auto c : Cgal<Dim>::cells(t)) cells.push_back(c);
+  filter_cells<Dim>(t, cells, mesh.nodes, wet, domain, mesh.previous_node, settings, stats);
+  extract<Dim>(t, cells, mesh, stats);
   std::vector<double> uncovered(buckets, 0.0);
   if (!previous.elements.empty()) uncovered = transfer_materials(mesh, previous, buckets, stats);
   const auto sum = [](const std::vector<double>& v) {
@@ -1494,7 +1592,6 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
     auto target = volume_per_bucket(mesh, buckets);
     for (std::size_t b = 0; b + 1 < buckets && b < settings.initial_volume.size(); ++b) target[b] = settings.initial_volume[b];
     restore_volume(mesh, walls, target, true, interfaces, settings.first_surface_offset, stats);
-    stats.volume_after = sum(volume_per_bucket(mesh, buckets));
   } else if (previous.valid) {
     const bool free_surface = settings.conserve_volume && !first_build;
     if (free_surface || interfaces) {
@@ -1507,18 +1604,21 @@ RemeshStats remesh(ParticleMesh<Dim>& mesh, const RemeshSettings& settings) {
           target[b] = settings.reference_volume[b];
       }
       restore_volume(mesh, walls, target, free_surface, interfaces, settings.max_surface_offset, stats);
-      stats.volume_after = sum(volume_per_bucket(mesh, buckets));
     }
   }
   const std::vector<double> after = volume_per_bucket(mesh, buckets);
+  stats.volume_after = sum(after);
   stats.rebuild_volume_per_material.assign(buckets, 0.0);
   stats.correction_volume_per_material.assign(buckets, 0.0);
   for (std::size_t b = 0; b < buckets; ++b) {
     if (previous.valid && b < previous.volume.size()) stats.rebuild_volume_per_material[b] = rebuilt[b] - previous.volume[b];
     stats.correction_volume_per_material[b] = after[b] - rebuilt[b];
   }
-  stats.slivers = 0;
-  for (const auto& element : mesh.elements.nodes) stats.slivers += is_flat_sliver<Dim>(positions(mesh.nodes, element)) ? 1 : 0;
+  std::size_t slivers = 0;
+#pragma omp parallel for schedule(static) reduction(+ : slivers)
+  for (std::ptrdiff_t e = 0; e < static_cast<std::ptrdiff_t>(mesh.elements.size()); ++e)
+    slivers += is_flat_sliver<Dim>(positions(mesh.nodes, mesh.elements.nodes[static_cast<std::size_t>(e)])) ? 1 : 0;
+  stats.slivers = slivers;
   stats.seconds_total = seconds_since(start);
   return stats;
 }

@@ -55,6 +55,12 @@ void PfemSimulation<Dim>::prepare_mesh() {
   auto& nodes = mesh_.nodes;
   if (mesh_.boundary.size() == 0 || mesh_.boundary.free_surface.size() != mesh_.boundary.size())
     fem::update_boundary_faces(mesh_);
+  // After a remesh every node has its h (inserted nodes take their edge's): the element loop
+  // below is then skipped (0.10 s of a 207k-node 3D remesh, bench/solver).
+  if (std::all_of(nodes.h.begin(), nodes.h.end(), [](double h) { return h > 0.0; })) {
+    scheme_.set_mesh(mesh_);
+    return;
+  }
   std::vector<double> size_sum(nodes.size(), 0.0);
   std::vector<int> count(nodes.size(), 0);
   for (const auto& element : mesh_.elements.nodes) {

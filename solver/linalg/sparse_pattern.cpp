@@ -1,5 +1,7 @@
 #include "solver/linalg/sparse_pattern.hpp"
 
+#include "solver/mesh/thread_blocks.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -11,11 +13,11 @@ namespace slidewave::solver::linalg {
 
 namespace {
 
-// The contiguous block of [0, n) that thread `id` of `threads` takes (the same blocks as a
-// static schedule would give: what each thread writes depends only on its block).
+// The contiguous block of [0, n) that thread `id` of `threads` takes (thread_blocks.hpp), in
+// this file's int indices.
 std::pair<int, int> thread_block(int n, int id, int threads) {
-  const auto bound = [&](int k) { return static_cast<int>(static_cast<long long>(n) * k / threads); };
-  return {bound(id), bound(id + 1)};
+  const auto [first, last] = solver::thread_block(static_cast<std::size_t>(n), id, threads);
+  return {static_cast<int>(first), static_cast<int>(last)};
 }
 
 // Node -> elements (compressed rows, each node's elements in element order) and the node's

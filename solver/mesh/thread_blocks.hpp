@@ -50,4 +50,29 @@ std::vector<std::size_t> indices_where(std::size_t n, Keep&& keep) {
   });
 }
 
+// A loop over [0, n) whose outputs go where one pass in order would put them, in two passes
+// over the threads' blocks: count(first, last) says how many outputs a block makes; once the
+// counts are summed in block order, sized(total) runs on one thread (to size the outputs), then
+// fill(first, last, start) writes a block's outputs from position `start`. Returns the total.
+template <typename Count, typename Sized, typename Fill>
+std::size_t count_then_fill(std::size_t n, Count&& count, Sized&& sized, Fill&& fill) {
+  std::vector<std::size_t> start;
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+#pragma omp single
+    start.assign(static_cast<std::size_t>(threads) + 1, 0);
+    const auto [first, last] = thread_block(n, id, threads);
+    start[static_cast<std::size_t>(id) + 1] = count(first, last);
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t b = 0; b < static_cast<std::size_t>(threads); ++b) start[b + 1] += start[b];
+      sized(start.back());
+    }
+    fill(first, last, start[static_cast<std::size_t>(id)]);
+  }
+  return start.back();
+}
+
 }  // namespace slidewave::solver

@@ -365,15 +365,9 @@ void drop_surface_slivers(Triangulation<Dim>& t, const std::vector<typename Cgal
 // block of cells: a block's numbers start after the kept cells of the blocks before it.
 template <int Dim>
 std::size_t number_kept_cells(const std::vector<typename Cgal<Dim>::Cell>& cells, const Nodes<Dim>& nodes, RemeshStats& stats) {
-  std::vector<std::size_t> block_start;
   std::size_t dropped_rigid = 0;
-#pragma omp parallel reduction(+ : dropped_rigid)
-  {
-    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
-#pragma omp single
-    block_start.assign(static_cast<std::size_t>(threads) + 1, 0);
-    const auto [first, last] = thread_block(cells.size(), id, threads);
-    std::size_t kept = 0;
+  const auto count_kept = [&](std::size_t first, std::size_t last) {
+    std::size_t kept = 0, rigid = 0;
     for (std::size_t k = first; k < last; ++k) {
       if (kept_status(cells[k]->info())) {
         ++kept;
@@ -381,20 +375,21 @@ std::size_t number_kept_cells(const std::vector<typename Cgal<Dim>::Cell>& cells
       }
       const auto ids = cell_nodes<Dim>(cells[k]);
       if (std::all_of(ids.begin(), ids.end(), [&](std::int32_t i) { return is_rigid(nodes.kind[static_cast<std::size_t>(i)]); }))
-        ++dropped_rigid;
+        ++rigid;
     }
-    block_start[static_cast<std::size_t>(id) + 1] = kept;
-#pragma omp barrier
-#pragma omp single
-    for (std::size_t b = 0; b < static_cast<std::size_t>(threads); ++b) block_start[b + 1] += block_start[b];
-    auto next = static_cast<std::int32_t>(block_start[static_cast<std::size_t>(id)]);
+    std::atomic_ref<std::size_t>(dropped_rigid).fetch_add(rigid, std::memory_order_relaxed);
+    return kept;
+  };
+  const auto number = [&](std::size_t first, std::size_t last, std::size_t start) {
+    auto next = static_cast<std::int32_t>(start);
     for (std::size_t k = first; k < last; ++k) {
       auto& info = cells[k]->info();
       info = kept_status(info) ? next++ : no_index;
     }
-  }
+  };
+  const std::size_t kept = count_then_fill(cells.size(), count_kept, [](std::size_t) {}, number);
   stats.dropped_rigid = dropped_rigid;
-  return block_start.back();
+  return kept;
 }
 
 // The alpha-shape and rigid filters: the cell info becomes the element index (-1: dropped).
@@ -527,14 +522,8 @@ void extract(const Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::
     const auto neighbour = c->neighbor(k);
     return t.is_infinite(neighbour) || neighbour->info() == no_index;
   };
-  std::vector<std::size_t> face_start;
-  std::size_t free_faces = 0;
-#pragma omp parallel reduction(+ : free_faces)
-  {
-    const int threads = omp_get_num_threads(), id = omp_get_thread_num();
-#pragma omp single
-    face_start.assign(static_cast<std::size_t>(threads) + 1, 0);
-    const auto [first, last] = thread_block(kept.size(), id, threads);
+  // A block's elements and its boundary-face count, then (offsets known) its faces.
+  const auto write_elements = [&](std::size_t first, std::size_t last) {
     std::size_t faces = 0;
     for (std::size_t e = first; e < last; ++e) {
       const auto c = cells[kept[e]];
@@ -544,16 +533,16 @@ void extract(const Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::
       for (const auto i : ids) set(in_element[static_cast<std::size_t>(i)]);
       for (int k = 0; k <= Dim; ++k) faces += on_boundary(c, k) ? 1 : 0;
     }
-    face_start[static_cast<std::size_t>(id) + 1] = faces;
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t b = 0; b < static_cast<std::size_t>(threads); ++b) face_start[b + 1] += face_start[b];
-      boundary.nodes.resize(face_start.back());
-      boundary.element.resize(face_start.back());
-      boundary.free_surface.resize(face_start.back());
-    }
-    std::size_t f = face_start[static_cast<std::size_t>(id)];
+    return faces;
+  };
+  const auto size_faces = [&](std::size_t faces) {
+    boundary.nodes.resize(faces);
+    boundary.element.resize(faces);
+    boundary.free_surface.resize(faces);
+  };
+  std::size_t free_faces = 0;
+  const auto write_faces = [&](std::size_t first, std::size_t last, std::size_t f) {
+    std::size_t free_here = 0;
     for (std::size_t e = first; e < last; ++e) {
       const auto c = cells[kept[e]];
       const auto ids = elements.nodes[e];
@@ -565,12 +554,14 @@ void extract(const Triangulation<Dim>& t, const std::vector<typename Cgal<Dim>::
         boundary.element[f] = c->info();
         boundary.free_surface[f++] = free ? 1 : 0;
         if (!free) continue;
-        ++free_faces;
+        ++free_here;
         for (const auto i : face)
           if (!is_rigid(nodes.kind[static_cast<std::size_t>(i)])) set(nodes.free_surface[static_cast<std::size_t>(i)]);
       }
     }
-  }
+    std::atomic_ref<std::size_t>(free_faces).fetch_add(free_here, std::memory_order_relaxed);
+  };
+  count_then_fill(kept.size(), write_elements, size_faces, write_faces);
   stats.free_surface_faces = free_faces;
   std::vector<typename Cgal<Dim>::Cell> wedges;
   for (std::size_t e = 0; e < kept.size(); ++e)

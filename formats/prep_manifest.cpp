@@ -1,9 +1,10 @@
 #include "formats/prep_manifest.hpp"
 
+#include "formats/fnv1a.hpp"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <cstdint>
 #include <fstream>
 
 namespace slidewave::formats {
@@ -93,14 +94,11 @@ fs::path prep_manifest_path(const CaseConfig& config) { return config.case_dir /
 std::string content_hash(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(Diagnostic{file, 0, "", "cannot be read"});
-  std::uint64_t hash = 14695981039346656037ull;
+  Fnv1a64 hash;
   std::vector<char> buffer(std::size_t{1} << 20);
   while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0)
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      hash ^= static_cast<unsigned char>(buffer[static_cast<std::size_t>(i)]);
-      hash *= 1099511628211ull;
-    }
-  return fmt::format("{:016x}", hash);
+    hash.add(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  return hash.hex();
 }
 
 nlohmann::ordered_json prep_manifest(const CaseConfig& config) {

@@ -15,6 +15,7 @@
 
 #include "formats/atomic_file.hpp"
 #include "formats/errors.hpp"
+#include "formats/fnv1a.hpp"
 #include "solver/output/hdf5_file.hpp"
 
 namespace slidewave::solver::checkpoint {
@@ -23,27 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// 64-bit FNV-1a over the bytes of the values, in the order they are visited. Not a
-// cryptographic hash: it guards against damage (a bad disk, a truncated copy), not malice.
-class Digest {
- public:
-  void add(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 1099511628211ull;
-    }
-  }
-  void add_text(const std::string& text) {
-    const std::uint64_t size = text.size();
-    add(&size, sizeof size);
-    add(text.data(), text.size());
-  }
-  std::string hex() const { return fmt::format("{:016x}", hash_); }
-
- private:
-  std::uint64_t hash_ = 14695981039346656037ull;
-};
+// The digest of the values, in the order they are visited (formats/fnv1a.hpp).
+using Digest = formats::Fnv1a64;
 
 // Owns one HDF5 identifier.
 class Id {
